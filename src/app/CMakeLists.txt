@@ -1,0 +1,8 @@
+add_executable(shearperm
+  main.cpp
+  common.cpp
+  cmd_voxelize.cpp
+  cmd_morph.cpp
+  cmd_surface_reference.cpp
+  cmd_sample_packing.cpp)
+target_link_libraries(shearperm PRIVATE shearperm_voxel shearperm_core CLI11::CLI11 OpenMP::OpenMP_CXX)

@@ -1,0 +1,41 @@
+#pragma once
+// Shared pieces of the subcommands: registration, option parsing helpers, JSON output, error policy.
+#include <functional>
+#include <memory>
+#include <string>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "voxel/geometry.hpp"
+
+namespace shearperm::app {
+
+/// Options every subcommand understands (given before or after the subcommand name).
+struct GlobalOptions {
+  int threads = 0;  // 0: OpenMP's default
+  bool quiet = false;
+  bool progress() const;
+};
+
+/// One subcommand: its CLI11 node and what to run when it was chosen.
+struct Subcommand {
+  CLI::App* app = nullptr;
+  std::function<void()> run;
+};
+
+Subcommand add_voxelize(CLI::App& root, const GlobalOptions& global);
+Subcommand add_morph(CLI::App& root, const GlobalOptions& global);
+Subcommand add_surface_reference(CLI::App& root, const GlobalOptions& global);
+Subcommand add_sample_packing(CLI::App& root, const GlobalOptions& global);
+
+/// Parses "x0,y0,z0,x1,y1,z1" (metres) for an option; throws InputError.
+voxel::Box parse_box(const std::string& text, const std::string& option);
+
+/// Prints `result` on stdout and, when `out_path` is not empty, writes it there atomically.
+void emit_json(const nlohmann::json& result, const std::string& out_path);
+
+/// Seconds since `start` (steady clock).
+double seconds_since(std::chrono::steady_clock::time_point start);
+
+}  // namespace shearperm::app

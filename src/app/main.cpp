@@ -1,0 +1,43 @@
+// shearperm command line: one CLI11 subcommand per file (DESIGN.md, "Command line").
+// Exit codes: 0 success, 2 bad input (one line on stderr), 1 any other failure.
+#include <iostream>
+#include <vector>
+
+#include <omp.h>
+
+#include "common.hpp"
+#include "core/error.hpp"
+
+int main(int argc, char** argv) {
+  using namespace shearperm;
+  CLI::App root{"shearperm: DEM -> voxel images -> pore morphology -> permeability (see DESIGN.md)"};
+  root.require_subcommand(1);
+  root.fallthrough();  // global options may follow the subcommand
+  app::GlobalOptions global;
+  root.add_option("--threads", global.threads, "OpenMP threads (default: all cores)")->check(CLI::NonNegativeNumber);
+  root.add_flag("--quiet", global.quiet, "no progress output on stderr");
+  root.failure_message([](const CLI::App*, const CLI::Error& e) {
+    return std::string("shearperm: ") + e.what() + " (see --help)\n";
+  });
+
+  std::vector<app::Subcommand> subcommands{
+      app::add_voxelize(root, global),
+      app::add_morph(root, global),
+      app::add_surface_reference(root, global),
+      app::add_sample_packing(root, global),
+  };
+
+  CLI11_PARSE(root, argc, argv);
+  if (global.threads > 0) omp_set_num_threads(global.threads);
+  try {
+    for (auto& sc : subcommands)
+      if (sc.app->parsed()) sc.run();
+    return 0;
+  } catch (const InputError& e) {
+    std::cerr << "shearperm: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "shearperm: " << e.what() << "\n";
+    return 1;
+  }
+}

@@ -1,0 +1,56 @@
+#include "voxel/crofton_surface.hpp"
+
+#include <cmath>
+
+namespace shearperm::voxel {
+
+const std::array<CroftonDirection, 13>& crofton_directions() {
+  // Voronoi areas of the 26 lattice directions on the unit sphere (fractions of 4π), Legland et al. 2007
+  constexpr double axis = 2 * 0.04577789120476, face = 2 * 0.03698062787608, cube = 2 * 0.03519563978232;
+  static const std::array<CroftonDirection, 13> dirs{{
+      {{1, 0, 0}, axis}, {{0, 1, 0}, axis}, {{0, 0, 1}, axis},
+      {{1, 1, 0}, face}, {{1, -1, 0}, face}, {{1, 0, 1}, face}, {{1, 0, -1}, face}, {{0, 1, 1}, face}, {{0, 1, -1}, face},
+      {{1, 1, 1}, cube}, {{1, 1, -1}, cube}, {{1, -1, 1}, cube}, {{1, -1, -1}, cube},
+  }};
+  return dirs;
+}
+
+std::array<std::int64_t, 13> count_transitions(const Image& image) {
+  const VoxelGrid& g = image.grid;
+  std::array<std::int64_t, 13> counts{};
+  const auto& dirs = crofton_directions();
+  for (std::size_t d = 0; d < dirs.size(); ++d) {
+    const auto& s = dirs[d].step;
+    const std::int64_t offset = s[0] + g.n[0] * (s[1] + g.n[1] * s[2]);
+    // voxel ranges for which both ends of the step lie in the image
+    std::int64_t lo[3], hi[3];
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = s[a] < 0 ? -s[a] : 0;
+      hi[a] = g.n[a] - (s[a] > 0 ? s[a] : 0);
+    }
+    std::int64_t n = 0;
+#pragma omp parallel for reduction(+ : n) schedule(static)
+    for (std::int64_t k = lo[2]; k < hi[2]; ++k)
+      for (std::int64_t j = lo[1]; j < hi[1]; ++j) {
+        const std::uint8_t* p = &image.data[g.index(0, j, k)];
+        const std::uint8_t* q = p + offset;
+        for (std::int64_t i = lo[0]; i < hi[0]; ++i) n += p[i] != q[i];
+      }
+    counts[d] = n;
+  }
+  return counts;
+}
+
+double crofton_surface_area(const Image& image) {
+  const auto counts = count_transitions(image);
+  const auto& dirs = crofton_directions();
+  double area_voxels = 0;  // in units of dx²
+  for (std::size_t d = 0; d < dirs.size(); ++d) {
+    const auto& s = dirs[d].step;
+    const double length = std::sqrt(static_cast<double>(s[0] * s[0] + s[1] * s[1] + s[2] * s[2]));
+    area_voxels += 2.0 * dirs[d].weight * static_cast<double>(counts[d]) / length;
+  }
+  return area_voxels * image.grid.dx * image.grid.dx;
+}
+
+}  // namespace shearperm::voxel

@@ -1,0 +1,165 @@
+#include "voxel/metaimage_io.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <map>
+
+#include <fmt/format.h>
+
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
+#include "core/parse.hpp"
+
+namespace shearperm::voxel {
+namespace fs = std::filesystem;
+
+void write_metaimage(const fs::path& mhd_path, const Image& image) {
+  const VoxelGrid& g = image.grid;
+  fs::path raw_path = mhd_path;
+  raw_path.replace_extension(".raw");
+  const auto header = [&](std::ostream& out) {
+    out << "ObjectType = Image\n"
+        << "NDims = 3\n"
+        << "BinaryData = True\n"
+        << "BinaryDataByteOrderMSB = False\n"
+        << "CompressedData = False\n"
+        << fmt::format("DimSize = {} {} {}\n", g.n[0], g.n[1], g.n[2])
+        << fmt::format("ElementSpacing = {:.17g} {:.17g} {:.17g}\n", g.dx, g.dx, g.dx)
+        << fmt::format("Offset = {:.17g} {:.17g} {:.17g}\n", g.origin[0] + 0.5 * g.dx, g.origin[1] + 0.5 * g.dx,
+                       g.origin[2] + 0.5 * g.dx)
+        << "TransformMatrix = 1 0 0 0 1 0 0 0 1\n"
+        << "AnatomicalOrientation = RAI\n"
+        << "ElementType = MET_UCHAR\n"
+        << "ElementDataFile = " << raw_path.filename().string() << "\n";
+  };
+  const auto data = [&](std::ostream& out) {
+    out.write(reinterpret_cast<const char*>(image.data.data()), static_cast<std::streamsize>(image.data.size()));
+  };
+  write_files_atomic({PendingFile{raw_path, data, true}, PendingFile{mhd_path, header, false}});
+}
+
+namespace {
+
+struct HeaderEntry {
+  std::string value;
+  long line;
+};
+
+std::map<std::string, HeaderEntry> read_header(const fs::path& mhd_path) {
+  const std::string file = mhd_path.string();
+  std::ifstream in(mhd_path);
+  if (!in) throw InputError(file, 0, "cannot open the MetaImage header", "check the path");
+  std::map<std::string, HeaderEntry> entries;
+  std::string line;
+  long line_no = 0;
+  while (std::getline(in, line)) {
+    ++line_no;
+    const std::string_view t = trim(line);
+    if (t.empty()) continue;
+    const auto eq = t.find('=');
+    if (eq == std::string_view::npos)
+      throw InputError(file, line_no, "'" + std::string(t) + "' is not a 'Key = Value' line", "is this a MetaImage .mhd header?");
+    entries[std::string(trim(t.substr(0, eq)))] = HeaderEntry{std::string(trim(t.substr(eq + 1))), line_no};
+    if (trim(t.substr(0, eq)) == "ElementDataFile") break;  // by the standard, the last key
+  }
+  return entries;
+}
+
+const HeaderEntry& require(const std::map<std::string, HeaderEntry>& h, const std::string& key, const std::string& file) {
+  const auto it = h.find(key);
+  if (it == h.end()) throw InputError(file, 0, "header has no '" + key + "' key", "write it as in shearperm's own .mhd files");
+  return it->second;
+}
+
+void expect_value(const std::map<std::string, HeaderEntry>& h, const std::string& key, const std::string& file,
+                  std::initializer_list<const char*> accepted, bool optional_key) {
+  const auto it = h.find(key);
+  if (it == h.end()) {
+    if (optional_key) return;
+    require(h, key, file);
+  }
+  for (const char* a : accepted)
+    if (it->second.value == a) return;
+  throw InputError(file, it->second.line, fmt::format("{} = {} is not supported", key, it->second.value),
+                   fmt::format("shearperm reads {} = {}", key, *accepted.begin()));
+}
+
+}  // namespace
+
+Image read_metaimage(const fs::path& mhd_path) {
+  const std::string file = mhd_path.string();
+  const auto h = read_header(mhd_path);
+
+  expect_value(h, "NDims", file, {"3"}, false);
+  expect_value(h, "ElementType", file, {"MET_UCHAR"}, false);
+  expect_value(h, "CompressedData", file, {"False", "false"}, true);
+  expect_value(h, "BinaryDataByteOrderMSB", file, {"False", "false"}, true);
+  expect_value(h, "ElementByteOrderMSB", file, {"False", "false"}, true);
+
+  VoxelGrid g;
+  const HeaderEntry& dims = require(h, "DimSize", file);
+  const auto dim_parts = split(dims.value, ' ');
+  std::vector<std::string_view> dim_fields;
+  for (auto p : dim_parts)
+    if (!trim(p).empty()) dim_fields.push_back(p);
+  if (dim_fields.size() != 3) throw InputError(file, dims.line, "DimSize needs 3 integers, got '" + dims.value + "'");
+  for (int a = 0; a < 3; ++a) g.n[a] = parse_positive_int(dim_fields[a], SourcePos{file, dims.line}, "DimSize");
+
+  const auto* spacing = h.count("ElementSpacing") ? &h.at("ElementSpacing") : h.count("ElementSize") ? &h.at("ElementSize") : nullptr;
+  std::array<double, 3> sp{1, 1, 1};
+  if (spacing) {
+    std::string joined;
+    for (auto p : split(spacing->value, ' '))
+      if (!trim(p).empty()) joined += (joined.empty() ? "" : ",") + std::string(trim(p));
+    sp = parse_double_list<3>(joined, ',', SourcePos{file, spacing->line}, "ElementSpacing");
+    if (!(sp[0] > 0) || std::abs(sp[1] - sp[0]) > 1e-9 * sp[0] || std::abs(sp[2] - sp[0]) > 1e-9 * sp[0])
+      throw InputError(file, spacing->line, "ElementSpacing '" + spacing->value + "' is not one positive value repeated",
+                       "shearperm needs cubic voxels; resample the image isotropically");
+  }
+  g.dx = sp[0];
+  std::array<double, 3> offset{0.5 * g.dx, 0.5 * g.dx, 0.5 * g.dx};
+  for (const char* key : {"Offset", "Position", "Origin"}) {
+    const auto it = h.find(key);
+    if (it == h.end()) continue;
+    std::string joined;
+    for (auto p : split(it->second.value, ' '))
+      if (!trim(p).empty()) joined += (joined.empty() ? "" : ",") + std::string(trim(p));
+    offset = parse_double_list<3>(joined, ',', SourcePos{file, it->second.line}, key);
+    break;
+  }
+  for (int a = 0; a < 3; ++a) g.origin[a] = offset[a] - 0.5 * g.dx;
+
+  const HeaderEntry& data_file = require(h, "ElementDataFile", file);
+  if (data_file.value == "LOCAL" || data_file.value == "LIST")
+    throw InputError(file, data_file.line, "ElementDataFile = " + data_file.value + " is not supported", "keep the data in a separate .raw file");
+  const fs::path raw_path = mhd_path.parent_path() / data_file.value;
+  const std::string raw = raw_path.string();
+
+  std::ifstream in(raw_path, std::ios::binary);
+  if (!in) throw InputError(file, data_file.line, "cannot open the data file " + raw, "the .raw must lie beside the .mhd");
+  std::error_code ec;
+  const auto bytes = fs::file_size(raw_path, ec);
+  if (ec) throw InputError(raw, 0, "cannot read the file size: " + ec.message());
+  if (bytes != g.size())
+    throw InputError(raw, 0,
+                     fmt::format("holds {} bytes but DimSize {}x{}x{} (line {} of {}) needs {}", bytes, g.n[0], g.n[1], g.n[2],
+                                 dims.line, file, g.size()),
+                     bytes < g.size() ? "the data file is truncated" : "the header and the data disagree");
+
+  Image image(g);
+  in.read(reinterpret_cast<char*>(image.data.data()), static_cast<std::streamsize>(image.data.size()));
+  if (static_cast<std::size_t>(in.gcount()) != image.data.size()) throw InputError(raw, 0, "read fewer bytes than its size");
+  for (std::size_t idx = 0; idx < image.data.size(); ++idx) {
+    const std::uint8_t v = image.data[idx];
+    if (v != kPore && v != kSolid) {
+      const auto i = static_cast<std::int64_t>(idx) % g.n[0];
+      const auto j = (static_cast<std::int64_t>(idx) / g.n[0]) % g.n[1];
+      const auto k = static_cast<std::int64_t>(idx) / (g.n[0] * g.n[1]);
+      throw InputError(raw, 0, fmt::format("voxel ({},{},{}) at byte {} has value {}, not 0 (pore) or 255 (solid)", i, j, k, idx, v),
+                       "threshold the image to a binary 0/255 image first");
+    }
+  }
+  return image;
+}
+
+}  // namespace shearperm::voxel
