@@ -17,8 +17,10 @@ namespace shearperm::voxel {
 
 struct SurfaceEstimate {
   double area = 0;       // [m²]
-  double std_error = 0;  // [m²], 0 for a deterministic method
+  double std_error = 0;  // [m²]: Monte Carlo's standard error; CGAL's Richardson correction |A_k - A_(k-1)|/3
   std::int64_t elements = 0;  // triangles (CGAL) or sample points (Monte Carlo)
+  double area_coarse = 0;     // CGAL only: the mesh area one subdivision coarser
+  double area_mesh = 0;       // CGAL only: the mesh area at the requested subdivisions
 };
 
 /// Monte-Carlo estimate with `samples_per_sphere` points on each sphere; deterministic for a seed.
@@ -26,8 +28,11 @@ struct SurfaceEstimate {
 SurfaceEstimate union_surface_area_monte_carlo(const std::vector<Sphere>& spheres, const Box& clip,
                                                std::int64_t samples_per_sphere, std::uint64_t seed);
 
-/// CGAL mesh estimate after `subdivisions` refinement steps (each quadruples the triangles).
-/// Throws RuntimeError if this build has no CGAL or CGAL fails on the input.
+/// CGAL mesh estimate: the clipped mesh area after `subdivisions` >= 1 refinement steps (each
+/// quadruples the triangles and halves h) and one step fewer; `area` is their Richardson
+/// extrapolation A_k + (A_k - A_(k-1))/3 for the O(h²) error of an inscribed mesh.
+/// Throws RuntimeError if this build has no CGAL or CGAL fails on the input, InputError for
+/// subdivisions < 1.
 SurfaceEstimate union_surface_area_cgal(const std::vector<Sphere>& spheres, const Box& clip, int subdivisions);
 
 bool cgal_available();

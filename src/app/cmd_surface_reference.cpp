@@ -27,7 +27,7 @@ Subcommand add_surface_reference(CLI::App& root, const GlobalOptions&) {
   cmd->add_option("--periodic", opt->periodic, "periodic axes, e.g. xz, or none (default: the file's)");
   cmd->add_option("--cell", opt->cell, "periodic cell (default: the file's '# box:')");
   cmd->add_option("--method", opt->method, "cgal, montecarlo or both")->capture_default_str()->check(CLI::IsMember({"cgal", "montecarlo", "both"}));
-  cmd->add_option("--subdivisions", opt->subdivisions, "CGAL mesh subdivision steps")->capture_default_str()->check(CLI::Range(0, 6));
+  cmd->add_option("--subdivisions", opt->subdivisions, "CGAL mesh subdivision steps")->capture_default_str()->check(CLI::Range(1, 5));
   cmd->add_option("--samples", opt->samples, "Monte-Carlo points per sphere")->capture_default_str()->check(CLI::PositiveNumber);
   cmd->add_option("--seed", opt->seed, "Monte-Carlo seed")->capture_default_str();
   cmd->add_option("-o,--output", opt->output, "also write the JSON here");
@@ -47,7 +47,8 @@ Subcommand add_surface_reference(CLI::App& root, const GlobalOptions&) {
     if (opt->method != "montecarlo") {
       const auto t = std::chrono::steady_clock::now();
       const auto mesh = voxel::union_surface_area_cgal(spheres, clip, opt->subdivisions);
-      result["cgal"] = {{"surface_area", mesh.area}, {"triangles", mesh.elements}, {"subdivisions", opt->subdivisions},
+      result["cgal"] = {{"surface_area", mesh.area}, {"surface_area_mesh", mesh.area_mesh}, {"surface_area_coarser", mesh.area_coarse},
+                        {"extrapolation_error", mesh.std_error}, {"triangles", mesh.elements}, {"subdivisions", opt->subdivisions},
                         {"wall_s", seconds_since(t)}};
     }
     if (opt->method != "cgal") {
