@@ -1,1 +1,21 @@
+include(GoogleTest)
 
+# GoogleTest suites, one folder per module; labels: unit, crosscheck (external codes), slow.
+add_executable(test_voxel
+  voxel/test_io.cpp
+  voxel/test_voxelizers.cpp
+  voxel/test_morphology.cpp
+  voxel/test_surface_area.cpp)
+target_link_libraries(test_voxel PRIVATE shearperm_voxel GTest::gtest_main)
+target_compile_definitions(test_voxel PRIVATE SHEARPERM_TEST_TMP="${CMAKE_BINARY_DIR}/test-tmp")
+gtest_discover_tests(test_voxel PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
+# command line: bad input gets one line, a non-zero exit and no output file
+add_test(NAME cli.bad_input
+         COMMAND ${SHEARPERM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_bad_input.py $<TARGET_FILE:shearperm>)
+set_tests_properties(cli.bad_input PROPERTIES LABELS unit TIMEOUT 120)
+
+# Euler numbers against scikit-image (Debian python3-skimage) on images the CLI wrote
+add_test(NAME crosscheck.skimage_euler
+         COMMAND ${SHEARPERM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/voxel/crosscheck_skimage.py $<TARGET_FILE:shearperm>)
+set_tests_properties(crosscheck.skimage_euler PROPERTIES LABELS crosscheck TIMEOUT 300)
