@@ -68,14 +68,17 @@ std::array<std::int64_t, 256> pore_configuration_histogram(const Image& image) {
         fg[static_cast<std::size_t>((i + 1) + px * ((j + 1) + py * (k + 1)))] = image.data[g.index(i, j, k)] == kPore;
 
   std::array<std::int64_t, 256> histogram{};
-  const std::int64_t sx = 1, sy = px, sz = px * py;
+  const std::int64_t sy = px, sz = px * py;
   for (std::int64_t k = 0; k + 1 < pz; ++k)
     for (std::int64_t j = 0; j + 1 < py; ++j) {
-      const std::uint8_t* p = &fg[static_cast<std::size_t>(px * (j + py * k))];
-      for (std::int64_t i = 0; i + 1 < px; ++i, ++p) {
-        const int c = p[0] | p[sx] << 1 | p[sy] << 2 | p[sx + sy] << 3 | p[sz] << 4 | p[sx + sz] << 5 | p[sy + sz] << 6 |
-                      p[sx + sy + sz] << 7;
-        ++histogram[static_cast<std::size_t>(c)];
+      // the four rows of the window's column; a column's bits (dy, dz) sit at 2dy + 4dz, shifted by dx
+      const std::uint8_t* r00 = &fg[static_cast<std::size_t>(px * (j + py * k))];
+      const std::uint8_t *r10 = r00 + sy, *r01 = r00 + sz, *r11 = r00 + sy + sz;
+      int previous = r00[0] | r10[0] << 2 | r01[0] << 4 | r11[0] << 6;
+      for (std::int64_t i = 1; i < px; ++i) {
+        const int column = r00[i] | r10[i] << 2 | r01[i] << 4 | r11[i] << 6;
+        ++histogram[static_cast<std::size_t>(previous | column << 1)];
+        previous = column;
       }
     }
   return histogram;

@@ -8,38 +8,81 @@ double porosity(const Image& image) {
   return image.data.empty() ? 0.0 : static_cast<double>(pores) / static_cast<double>(image.data.size());
 }
 
+namespace {
+
+/// A run of pore voxels along x in one row (row = j + ny·k): [begin, end).
+struct Run {
+  std::int64_t begin, end;
+};
+
+/// Union-find over runs, linking the larger root under the smaller: every root is the first run of
+/// its cluster in scan order, so ids come out in scan order (as a flood fill in scan order gives).
+std::int64_t find_root(std::vector<std::int64_t>& parent, std::int64_t a) {
+  while (parent[a] != a) a = parent[a] = parent[parent[a]];
+  return a;
+}
+void unite(std::vector<std::int64_t>& parent, std::int64_t a, std::int64_t b) {
+  a = find_root(parent, a);
+  b = find_root(parent, b);
+  if (a < b) parent[b] = a;
+  else if (b < a) parent[a] = b;
+}
+
+/// Unites the overlapping runs of two rows (6-connectivity: they share at least one x).
+void unite_rows(std::vector<std::int64_t>& parent, const std::vector<Run>& runs, std::int64_t a, std::int64_t a_end,
+                std::int64_t b, std::int64_t b_end) {
+  while (a < a_end && b < b_end) {
+    if (runs[a].begin < runs[b].end && runs[b].begin < runs[a].end) unite(parent, a, b);
+    if (runs[a].end < runs[b].end) ++a;
+    else ++b;
+  }
+}
+
+}  // namespace
+
+// Two passes over runs instead of a voxel flood fill: porous images have few runs per row, so the
+// union-find touches far fewer elements than there are voxels (Hoshen-Kopelman on runs).
 PoreClusters label_pore_clusters(const Image& image) {
   const VoxelGrid& g = image.grid;
-  const std::int64_t nx = g.n[0], ny = g.n[1], nz = g.n[2], plane = nx * ny;
+  const std::int64_t nx = g.n[0], ny = g.n[1], nz = g.n[2], rows = ny * nz;
+  std::vector<Run> runs;
+  std::vector<std::int64_t> row_start(static_cast<std::size_t>(rows + 1), 0);
+  for (std::int64_t r = 0; r < rows; ++r) {
+    row_start[r] = static_cast<std::int64_t>(runs.size());
+    const std::uint8_t* row = &image.data[static_cast<std::size_t>(r * nx)];
+    for (std::int64_t i = 0; i < nx;) {
+      if (row[i] != kPore) { ++i; continue; }
+      const std::int64_t begin = i;
+      while (i < nx && row[i] == kPore) ++i;
+      runs.push_back(Run{begin, i});
+    }
+  }
+  row_start[rows] = static_cast<std::int64_t>(runs.size());
+
+  std::vector<std::int64_t> parent(runs.size());
+  for (std::size_t a = 0; a < runs.size(); ++a) parent[a] = static_cast<std::int64_t>(a);
+  for (std::int64_t r = 0; r < rows; ++r) {
+    const std::int64_t j = r % ny;
+    if (j > 0) unite_rows(parent, runs, row_start[r], row_start[r + 1], row_start[r - 1], row_start[r]);
+    if (r >= ny) unite_rows(parent, runs, row_start[r], row_start[r + 1], row_start[r - ny], row_start[r - ny + 1]);
+  }
+
   PoreClusters c;
   c.label.assign(image.data.size(), -1);
-  std::vector<std::int64_t> queue;
-  for (std::int64_t start = 0; start < static_cast<std::int64_t>(image.data.size()); ++start) {
-    if (image.data[start] != kPore || c.label[start] >= 0) continue;
-    const auto id = static_cast<std::int32_t>(c.size.size());
-    std::int64_t members = 0;
-    queue.assign(1, start);
-    c.label[start] = id;
-    while (!queue.empty()) {
-      const std::int64_t v = queue.back();
-      queue.pop_back();
-      ++members;
-      const std::int64_t i = v % nx, j = (v / nx) % ny, k = v / plane;
-      const auto visit = [&](bool ok, std::int64_t w) {
-        if (ok && image.data[w] == kPore && c.label[w] < 0) {
-          c.label[w] = id;
-          queue.push_back(w);
-        }
-      };
-      visit(i > 0, v - 1);
-      visit(i + 1 < nx, v + 1);
-      visit(j > 0, v - nx);
-      visit(j + 1 < ny, v + nx);
-      visit(k > 0, v - plane);
-      visit(k + 1 < nz, v + plane);
+  std::vector<std::int32_t> id(runs.size(), -1);
+  for (std::int64_t r = 0; r < rows; ++r)
+    for (std::int64_t a = row_start[r]; a < row_start[r + 1]; ++a) {
+      const std::int64_t root = find_root(parent, a);
+      if (root == a) {
+        id[a] = static_cast<std::int32_t>(c.size.size());
+        c.size.push_back(0);
+      } else {
+        id[a] = id[root];
+      }
+      c.size[static_cast<std::size_t>(id[a])] += runs[a].end - runs[a].begin;
+      std::int32_t* out = &c.label[static_cast<std::size_t>(r * nx)];
+      for (std::int64_t i = runs[a].begin; i < runs[a].end; ++i) out[i] = id[a];
     }
-    c.size.push_back(members);
-  }
   return c;
 }
 

@@ -1,0 +1,88 @@
+#!/usr/bin/python3
+"""Bad input to the command line: one clear line on stderr naming the file, a non-zero exit, and no
+output file left behind (DESIGN.md, "Command line"). Run by ctest with the shearperm binary as argument."""
+import json
+import os
+import subprocess
+import sys
+import tempfile
+
+binary = sys.argv[1]
+work = tempfile.mkdtemp(prefix="shearperm-cli-")
+failures = []
+
+
+def write(name, text, mode="w"):
+    path = os.path.join(work, name)
+    with open(path, mode) as f:
+        f.write(text)
+    return path
+
+
+def run(*args):
+    return subprocess.run([binary, *args], capture_output=True, text=True, timeout=60)
+
+
+def expect_failure(label, args, must_mention, output=None):
+    res = run(*args)
+    lines = [l for l in res.stderr.splitlines() if l.strip()]
+    if res.returncode == 0:
+        failures.append(f"{label}: exit code 0")
+    if len(lines) != 1:
+        failures.append(f"{label}: {len(lines)} stderr lines: {res.stderr!r}")
+    elif must_mention not in lines[0]:
+        failures.append(f"{label}: stderr {lines[0]!r} does not mention {must_mention!r}")
+    if output and any(f.startswith(os.path.basename(output).split('.')[0]) for f in os.listdir(os.path.dirname(output))):
+        failures.append(f"{label}: an output file was left: {sorted(os.listdir(os.path.dirname(output)))}")
+
+
+good = write("good.csv", "# box: 0,0,0,1e-3,1e-3,1e-3\nx,y,z,r\n5e-4,5e-4,5e-4,3e-4\n")
+out_dir = os.path.join(work, "out")
+os.mkdir(out_dir)
+img = os.path.join(out_dir, "img.mhd")
+box = ["--box", "0,0,0,1e-3,1e-3,1e-3", "--voxel", "1e-4"]
+
+bad_csv = {
+    "missing column": ("x,y,r\n1,2,3\n", "missing column 'z'"),
+    "non-number": ("x,y,z,r\n1e-4,2e-4,three,1e-4\n", ":2:"),
+    "NaN": ("x,y,z,r\n1e-4,NaN,1e-4,1e-4\n", ":2:"),
+    "r <= 0": ("x,y,z,r\n1e-4,1e-4,1e-4,-2e-4\n", ":2:"),
+}
+for label, (text, mention) in bad_csv.items():
+    path = write(label.replace(" ", "_") + ".csv", text)
+    expect_failure(label, ["voxelize", path, *box, "-o", img], mention, img)
+    expect_failure(label + " (surface-reference)", ["surface-reference", path, "--box", "0,0,0,1e-3,1e-3,1e-3"], path)
+expect_failure("unreadable packing", ["voxelize", os.path.join(work, "nope.csv"), *box, "-o", img], "nope.csv", img)
+expect_failure("box not a multiple of dx", ["voxelize", good, "--box", "0,0,0,1e-3,1e-3,1.05e-3", "--voxel", "1e-4", "-o", img], "whole number", img)
+expect_failure("unknown method", ["voxelize", good, *box, "--method", "magic", "-o", img], "magic", img)
+expect_failure("missing output dir", ["voxelize", good, *box, "-o", os.path.join(work, "nodir", "x.mhd")], "nodir")
+expect_failure("unknown option", ["voxelize", good, *box, "--colour", "red", "-o", img], "--colour", img)
+
+# a good image, then damaged copies of it
+res = run("voxelize", good, *box, "-o", os.path.join(work, "ok.mhd"))
+if res.returncode != 0:
+    failures.append(f"good voxelize failed: {res.stderr}")
+else:
+    summary = json.loads(res.stdout)
+    for key in ("voxels", "solid_fraction", "method", "wall_s"):
+        if key not in summary:
+            failures.append(f"voxelize JSON lacks {key}")
+    raw = open(os.path.join(work, "ok.raw"), "rb").read()
+    header = open(os.path.join(work, "ok.mhd")).read()
+    write("trunc.raw", raw[:-10], "wb")
+    expect_failure("truncated raw", ["morph", write("trunc.mhd", header.replace("ok.raw", "trunc.raw"))], "trunc.raw")
+    expect_failure("header disagrees", ["morph", write("dims.mhd", header.replace("DimSize = 10 10 10", "DimSize = 10 10 11"))], "ok.raw")
+    expect_failure("missing raw", ["morph", write("noraw.mhd", header.replace("ok.raw", "gone.raw"))], "noraw.mhd")
+    expect_failure("not an image", ["morph", write("text.mhd", "hello world\n")], "text.mhd")
+    res = run("morph", os.path.join(work, "ok.mhd"))
+    m = json.loads(res.stdout)
+    for key in ("porosity", "percolating_porosity_x", "percolating_porosity_y", "percolating_porosity_z", "euler_6",
+                "euler_26", "surface_area", "surface_to_pore_volume"):
+        if key not in m:
+            failures.append(f"morph JSON lacks {key}")
+
+if failures:
+    print("\n".join(failures))
+    print(f"0 passed, {len(failures)} failed")
+    sys.exit(1)
+print("all bad inputs rejected with one line and no output file")
