@@ -34,7 +34,9 @@ std::array<std::int64_t, 13> count_transitions(const Image& image) {
       for (std::int64_t j = lo[1]; j < hi[1]; ++j) {
         const std::uint8_t* p = &image.data[g.index(0, j, k)];
         const std::uint8_t* q = p + offset;
-        for (std::int64_t i = lo[0]; i < hi[0]; ++i) n += p[i] != q[i];
+        std::uint32_t row = 0;  // values are 0 or 255: (p ^ q) & 1 is the transition; narrow sums vectorize
+        for (std::int64_t i = lo[0]; i < hi[0]; ++i) row += static_cast<std::uint32_t>((p[i] ^ q[i]) & 1u);
+        n += row;
       }
     counts[d] = n;
   }
