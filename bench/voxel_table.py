@@ -42,8 +42,8 @@ def skimage_seconds(pore, reps=5):
 
 t = {n: medians(os.path.join(out, f"voxel_t{n}.json")) for n in (1, 2)}
 print("| image | voxels | seedfill | raster (1 / 2 thr) | OpenVDB (1 / 2 thr) | raster / OpenVDB | morph all (1 / 2 thr) "
-      "| Euler+label (1 thr) | scikit-image Euler+label | ours / scikit-image |")
-print("|---|---|---|---|---|---|---|---|---|---|")
+      "| Euler+label (1 thr) | scikit-image Euler+label | Euler+label / scikit-image | morph all / scikit-image (1 thr) |")
+print("|---|---|---|---|---|---|---|---|---|---|---|")
 for case in ("cell", "block"):
     pore = read_pore(os.path.join(out, f"{case}.mhd"))
     n = pore.size
@@ -55,6 +55,6 @@ for case in ("cell", "block"):
     el = t[1][f"morph/euler_label/{case}"]
     print(f"| {case} {'x'.join(map(str, pore.shape[::-1]))} | {n / 1e6:.2f} M | {mv(t[1][f'voxelize/seedfill/{case}']):.0f} "
           f"| {mv(r1):.0f} / {mv(r2):.0f} | {mv(o1):.1f} / {mv(o2):.1f} | {o1 / r1:.0f}x / {o2 / r2:.0f}x "
-          f"| {mv(m1):.0f} / {mv(m2):.0f} | {mv(el):.0f} | {mv(sk):.1f} | {sk / el:.0f}x |")
+          f"| {mv(m1):.0f} / {mv(m2):.0f} | {mv(el):.0f} | {mv(sk):.1f} | {sk / el:.1f}x | {sk / m1:.1f}x |")
 print("\nMvoxel/s, medians of 5; seedfill is sequential (the paper's algorithm); 'morph all' adds Crofton "
       "area and percolation to the Euler numbers and labels.")
