@@ -1,6 +1,8 @@
 #include "voxel/voxelize_openvdb.hpp"
 
+#include <omp.h>
 #include <openvdb/openvdb.h>
+#include <tbb/global_control.h>
 #include <openvdb/tools/LevelSetUtil.h>
 #include <openvdb/tools/ParticlesToLevelSet.h>
 #include <openvdb/tools/SignedFloodFill.h>
@@ -30,6 +32,8 @@ private:
 
 void voxelize_openvdb(const std::vector<Sphere>& spheres, Image& image) {
   openvdb::initialize();
+  // OpenVDB threads with TBB: hold it to the OpenMP thread count (--threads) like the other voxelizers
+  const tbb::global_control threads(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(omp_get_max_threads()));
   const VoxelGrid& g = image.grid;
   const float half_width = 3.0f;  // narrow band, in voxels
   auto grid = openvdb::FloatGrid::create(half_width * static_cast<float>(g.dx));

@@ -55,17 +55,6 @@ double crofton_area(const std::vector<Sphere>& spheres, const Box& cell, double 
 }
 }  // namespace
 
-TEST(SurfaceReference, CgalAgreesWithMonteCarloOnDemLikeCell) {
-  if (!cgal_available()) GTEST_SKIP() << "built without CGAL";
-  const Box cell{{0, 0, 0}, {4e-3, 4e-3, 4e-3}};
-  const Box clip = voxel_centre_hull(cell, 5e-5);
-  const auto spheres = spheres_meeting_box(dem_like_cell(cell), clip, {true, true, true}, cell);
-  const auto mesh = union_surface_area_cgal(spheres, clip, 2);
-  const auto mc = union_surface_area_monte_carlo(spheres, clip, 20000, 9);
-  std::printf("[ reference ] CGAL %.6e (±%.1e) vs Monte Carlo %.6e (±%.1e) m²\n", mesh.area, mesh.std_error, mc.area, mc.std_error);
-  EXPECT_NEAR(mesh.area, mc.area, 3e-3 * mc.area);
-}
-
 // Overlapping grains (a Boolean model): the intersections are creases, not tangent contacts, and
 // Crofton at 0.05 mm (radii 6-12 voxels) is within 2% of the exact-geometry reference.
 TEST(Crofton, BooleanModelWithinTwoPercentAtFiftyMicrons) {
@@ -81,11 +70,16 @@ TEST(Crofton, BooleanModelWithinTwoPercentAtFiftyMicrons) {
   const double crofton = crofton_surface_area(voxelize(spheres, s));
   const auto ref = union_surface_area_monte_carlo(spheres_meeting_box(spheres, voxel_centre_hull(box, dx), {false, false, false}, box),
                                                   voxel_centre_hull(box, dx), 20000, 5);
-  std::printf("[ Crofton ] Boolean model at 0.05 mm: %.4f of the reference\n", crofton / ref.area);
+  std::printf("[ Crofton ] Boolean model at 0.05 mm: %.4f of the Monte-Carlo reference\n", crofton / ref.area);
   EXPECT_NEAR(crofton, ref.area, 0.02 * ref.area);
+  if (!cgal_available()) GTEST_SKIP() << "built without CGAL";
+  const Box hull = voxel_centre_hull(box, dx);
+  const auto mesh = union_surface_area_cgal(spheres_meeting_box(spheres, hull, {false, false, false}, box), hull, 2);
+  std::printf("[ Crofton ] Boolean model at 0.05 mm: %.4f of the CGAL reference\n", crofton / mesh.area);
+  EXPECT_NEAR(crofton, mesh.area, 0.02 * mesh.area);
 }
 
-// Touching grains (DEM-like): every gap narrower than about a voxel near a contact is filled in the
+// Touching grains (DEM-like): the two references agree (CGAL vs Monte Carlo at 0.05 mm), and every gap narrower than about a voxel near a contact is filled in the
 // image, which removes surface around each contact; the loss is first order in dx (~6% at 0.05 mm
 // for D50 = 1 mm, 20 voxels per diameter) and within 2% only from 0.0125 mm on.
 TEST(Crofton, DemLikeCellBiasFallsFirstOrderWithResolution) {
@@ -102,7 +96,14 @@ TEST(Crofton, DemLikeCellBiasFallsFirstOrderWithResolution) {
       EXPECT_GT(previous / bias, 1.5) << "first order: halving dx about halves the bias";
       EXPECT_LT(previous / bias, 2.7);
     }
-    if (dx == 5e-5) { EXPECT_GT(bias, -0.09); }
+    if (dx == 5e-5) {
+      EXPECT_GT(bias, -0.09);
+      if (cgal_available()) {
+        const auto mesh = union_surface_area_cgal(spheres_meeting_box(grains, clip, {true, true, true}, cell), clip, 2);
+        std::printf("[ Crofton ] DEM-like cell, dx = 0.05 mm: %.4f of the CGAL reference\n", crofton_area(grains, cell, dx) / mesh.area);
+        EXPECT_NEAR(mesh.area, ref.area, 3e-3 * ref.area);
+      }
+    }
     if (dx == 1.25e-5) { EXPECT_GT(bias, -0.02); }
     previous = bias;
   }
