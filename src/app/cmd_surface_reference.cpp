@@ -2,8 +2,6 @@
 #include <chrono>
 
 #include "common.hpp"
-#include "core/error.hpp"
-#include "voxel/particles_io.hpp"
 #include "voxel/periodic_images.hpp"
 #include "voxel/surface_reference.hpp"
 
@@ -33,12 +31,10 @@ Subcommand add_surface_reference(CLI::App& root, const GlobalOptions&) {
   cmd->add_option("-o,--output", opt->output, "also write the JSON here");
   return {cmd, [opt] {
     const voxel::Packing packing = voxel::read_particles_csv(opt->packing);
-    voxel::Box box;
-    if (!opt->box.empty()) box = parse_box(opt->box, "--box");
-    else if (packing.box) box = *packing.box;
-    else throw InputError(opt->packing, 0, "no --box given and the file has no '# box:' line", "pass --box");
-    const auto periodic = opt->periodic.empty() ? packing.periodic : voxel::parse_periodic_axes(opt->periodic, "--periodic");
-    const voxel::Box cell = !opt->cell.empty() ? parse_box(opt->cell, "--cell") : packing.box.value_or(box);
+    const PackingFrame frame = resolve_frame(packing, opt->packing, opt->box, opt->periodic, opt->cell);
+    const voxel::Box& box = frame.box;
+    const auto& periodic = frame.periodic;
+    const voxel::Box cell = frame.cell.value_or(box);
     const voxel::Box clip = opt->voxel > 0 ? voxel::voxel_centre_hull(box, opt->voxel) : box;
     const auto spheres = voxel::spheres_meeting_box(packing.spheres, clip, periodic, cell);
 

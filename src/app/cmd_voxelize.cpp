@@ -4,7 +4,6 @@
 #include "common.hpp"
 #include "core/error.hpp"
 #include "voxel/metaimage_io.hpp"
-#include "voxel/particles_io.hpp"
 #include "voxel/pore_clusters.hpp"
 #include "voxel/voxelize.hpp"
 
@@ -30,15 +29,13 @@ Subcommand add_voxelize(CLI::App& root, const GlobalOptions&) {
   return {cmd, [opt] {
     const auto start = std::chrono::steady_clock::now();
     const voxel::Packing packing = voxel::read_particles_csv(opt->packing);
+    const PackingFrame frame = resolve_frame(packing, opt->packing, opt->box, opt->periodic, opt->cell);
     voxel::VoxelizeSpec spec;
     spec.method = voxel::parse_voxel_method(opt->method);
     spec.dx = opt->voxel;
-    if (!opt->box.empty()) spec.box = parse_box(opt->box, "--box");
-    else if (packing.box) spec.box = *packing.box;
-    else throw InputError(opt->packing, 0, "no --box given and the file has no '# box:' line", "pass --box x0,y0,z0,x1,y1,z1");
-    spec.periodic = opt->periodic.empty() ? packing.periodic : voxel::parse_periodic_axes(opt->periodic, "--periodic");
-    if (!opt->cell.empty()) spec.cell = parse_box(opt->cell, "--cell");
-    else spec.cell = packing.box;
+    spec.box = frame.box;
+    spec.periodic = frame.periodic;
+    spec.cell = frame.cell;
     if (!opt->output.ends_with(".mhd")) throw InputError("-o " + opt->output + " does not end in .mhd", "name the output IMG.mhd");
 
     const auto t_voxelize = std::chrono::steady_clock::now();

@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "core/atomic_file.hpp"
+#include "core/error.hpp"
 #include "core/parse.hpp"
 #include "core/progress.hpp"
 
@@ -13,6 +14,17 @@ bool GlobalOptions::progress() const { return !quiet && Progress::stderr_is_tty(
 voxel::Box parse_box(const std::string& text, const std::string& option) {
   const auto v = parse_double_list<6>(text, ',', SourcePos{option, 0}, option);
   return voxel::Box{{v[0], v[1], v[2]}, {v[3], v[4], v[5]}};
+}
+
+PackingFrame resolve_frame(const voxel::Packing& packing, const std::string& packing_path, const std::string& box_option,
+                           const std::string& periodic_option, const std::string& cell_option) {
+  PackingFrame f;
+  if (!box_option.empty()) f.box = parse_box(box_option, "--box");
+  else if (packing.box) f.box = *packing.box;
+  else throw InputError(packing_path, 0, "no --box given and the file has no '# box:' line", "pass --box x0,y0,z0,x1,y1,z1");
+  f.periodic = periodic_option.empty() ? packing.periodic : voxel::parse_periodic_axes(periodic_option, "--periodic");
+  f.cell = !cell_option.empty() ? std::optional<voxel::Box>(parse_box(cell_option, "--cell")) : packing.box;
+  return f;
 }
 
 void emit_json(const nlohmann::json& result, const std::string& out_path) {

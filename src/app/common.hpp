@@ -7,7 +7,11 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include <array>
+#include <optional>
+
 #include "voxel/geometry.hpp"
+#include "voxel/particles_io.hpp"
 
 namespace shearperm::app {
 
@@ -31,6 +35,17 @@ Subcommand add_sample_packing(CLI::App& root, const GlobalOptions& global);
 
 /// Parses "x0,y0,z0,x1,y1,z1" (metres) for an option; throws InputError.
 voxel::Box parse_box(const std::string& text, const std::string& option);
+
+/// Where a packing is looked at: the box, the periodic axes and the periodic cell, each from its
+/// option when given, else from the particle file's metadata ('# box:', '# periodic:'). Throws
+/// InputError when there is no box at all.
+struct PackingFrame {
+  voxel::Box box;
+  std::array<bool, 3> periodic{false, false, false};
+  std::optional<voxel::Box> cell;
+};
+PackingFrame resolve_frame(const voxel::Packing& packing, const std::string& packing_path, const std::string& box_option,
+                           const std::string& periodic_option, const std::string& cell_option);
 
 /// Prints `result` on stdout and, when `out_path` is not empty, writes it there atomically.
 void emit_json(const nlohmann::json& result, const std::string& out_path);
