@@ -10,6 +10,10 @@ target_link_libraries(test_voxel PRIVATE shearperm_voxel GTest::gtest_main)
 target_compile_definitions(test_voxel PRIVATE SHEARPERM_TEST_TMP="${CMAKE_BINARY_DIR}/test-tmp")
 gtest_discover_tests(test_voxel PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
+add_executable(test_lbm lbm/test_channel_flows.cpp)
+target_link_libraries(test_lbm PRIVATE shearperm_lbm GTest::gtest_main)
+gtest_discover_tests(test_lbm PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
 # command line: bad input gets one line, a non-zero exit and no output file
 add_test(NAME cli.bad_input
          COMMAND ${SHEARPERM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_bad_input.py $<TARGET_FILE:shearperm>)

@@ -1,0 +1,38 @@
+#pragma once
+// Steady flow driven by a uniform body force on a FluidDomain (the `--bc periodic` set-up): fused
+// pull-streaming and collision on two lattices, structure of arrays, OpenMP over nodes; half-way
+// bounce-back where the upstream node is a wall; Guo et al. (2002) forcing split into its symmetric
+// and antisymmetric parts for TRT. Deterministic for a thread count (no reductions in the update;
+// the convergence check sums in node order).
+#include <array>
+#include <vector>
+
+#include "lbm/collision.hpp"
+#include "lbm/fluid_domain.hpp"
+
+namespace shearperm::lbm {
+
+struct BodyForceSettings {
+  Relaxation relaxation = trt(1.0);
+  std::array<double, 3> force{1e-6, 0, 0};  // body force density, lattice units
+  long max_steps = 200000;
+  long check_every = 200;
+  double tolerance = 1e-9;  // relative change of the mean velocity between checks
+};
+
+struct FlowField {
+  std::vector<double> rho, ux, uy, uz;   // per fluid node
+  std::array<double, 3> superficial{};    // Σ u over fluid nodes / all voxels (Eq. 13's superficial velocity)
+  long steps = 0;
+  bool converged = false;
+  double relative_change = 0;
+  double max_speed = 0;
+};
+
+/// Runs to steady state. Throws std::runtime_error on divergence (a non-finite velocity).
+FlowField solve_body_force_flow(const FluidDomain& domain, const BodyForceSettings& settings);
+
+/// Permeability in lattice units² along the force: k = ν ρ0 <u>_superficial / F (Darcy, ρ0 = 1).
+double permeability_lattice(const FlowField& flow, const BodyForceSettings& settings, int axis);
+
+}  // namespace shearperm::lbm

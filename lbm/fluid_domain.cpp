@@ -1,0 +1,45 @@
+#include "lbm/fluid_domain.hpp"
+
+#include <stdexcept>
+
+#include "lbm/d3q19.hpp"
+
+namespace shearperm::lbm {
+
+FluidDomain build_fluid_domain(const std::array<std::int64_t, 3>& n, const std::vector<std::uint8_t>& solid,
+                               const std::array<bool, 3>& periodic) {
+  if (static_cast<std::int64_t>(solid.size()) != n[0] * n[1] * n[2]) throw std::invalid_argument("mask size differs from dimensions");
+  FluidDomain d;
+  d.n = n;
+  d.periodic = periodic;
+  std::vector<std::int64_t> node_of_voxel(solid.size(), -1);
+  for (std::size_t v = 0; v < solid.size(); ++v)
+    if (!solid[v]) {
+      node_of_voxel[v] = static_cast<std::int64_t>(d.voxel_of_node.size());
+      d.voxel_of_node.push_back(static_cast<std::int64_t>(v));
+    }
+  if (d.voxel_of_node.size() > static_cast<std::size_t>(INT32_MAX)) throw std::invalid_argument("more than 2^31 fluid nodes");
+  const std::size_t nodes = d.nodes();
+  d.upstream.assign(kQ * nodes, -1);
+  for (std::size_t node = 0; node < nodes; ++node) {
+    const std::int64_t v = d.voxel_of_node[node];
+    const std::int64_t x[3] = {v % n[0], (v / n[0]) % n[1], v / (n[0] * n[1])};
+    for (int q = 0; q < kQ; ++q) {
+      std::int64_t y[3];
+      bool inside = true;
+      for (int a = 0; a < 3; ++a) {
+        y[a] = x[a] - kC[q][a];
+        if (y[a] < 0 || y[a] >= n[a]) {
+          if (!periodic[a]) inside = false;
+          y[a] = (y[a] + n[a]) % n[a];
+        }
+      }
+      if (!inside) continue;
+      const std::int64_t up = node_of_voxel[static_cast<std::size_t>(y[0] + n[0] * (y[1] + n[1] * y[2]))];
+      d.upstream[q * nodes + node] = static_cast<std::int32_t>(up);
+    }
+  }
+  return d;
+}
+
+}  // namespace shearperm::lbm

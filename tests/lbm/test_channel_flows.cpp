@@ -1,0 +1,103 @@
+// Body-force driven flows with analytic permeabilities: plane Poiseuille (k = H²/12) and the square
+// duct (k = 0.0351443 L², series solution, e.g. White, "Viscous Fluid Flow", Eq. 3-48).
+#include <cmath>
+#include <cstdio>
+
+#include <gtest/gtest.h>
+
+#include "lbm/body_force_flow.hpp"
+#include "lbm/d3q19.hpp"
+
+using namespace shearperm::lbm;
+
+namespace {
+
+/// A channel of H fluid rows along y between two solid rows; periodic in x and z (one node each).
+FluidDomain plane_channel(int H) {
+  const std::array<std::int64_t, 3> n{1, H + 2, 1};
+  std::vector<std::uint8_t> solid(static_cast<std::size_t>(H + 2), 0);
+  solid.front() = solid.back() = 255;
+  return build_fluid_domain(n, solid, {true, true, true});
+}
+
+/// A square duct of L x L fluid nodes along x, walls outside the image (non-periodic y, z).
+FluidDomain square_duct(int L) {
+  const std::array<std::int64_t, 3> n{1, L, L};
+  return build_fluid_domain(n, std::vector<std::uint8_t>(static_cast<std::size_t>(L * L), 0), {true, false, false});
+}
+
+double channel_k(const FluidDomain& d, const Relaxation& r) {
+  BodyForceSettings s;
+  s.relaxation = r;
+  s.force = {1e-6, 0, 0};
+  s.tolerance = 1e-11;
+  s.max_steps = 400000;
+  const FlowField flow = solve_body_force_flow(d, s);
+  EXPECT_TRUE(flow.converged);
+  // superficial velocity over the image, converted to the mean over the fluid cross-section
+  return permeability_lattice(flow, s, 0) * static_cast<double>(d.voxels()) / static_cast<double>(d.nodes());
+}
+
+}  // namespace
+
+TEST(Lattice, OppositeDirectionsAndWeights) {
+  double sum = 0;
+  for (int q = 0; q < 19; ++q) {
+    sum += kW[q];
+    for (int a = 0; a < 3; ++a) EXPECT_EQ(kC[opposite(q)][a], -kC[q][a]);
+  }
+  EXPECT_NEAR(sum, 1.0, 1e-15);
+}
+
+// TRT with Λ = 3/16 and half-way bounce-back is exact for Poiseuille flow at any width and any τ:
+// the nodal velocities are the parabola u(y) = F y (H - y) / (2ν) at y = ½ … H - ½, whose nodal mean
+// (the midpoint rule of the parabola) gives k = (H² + ½) / 12 exactly.
+double nodal_poiseuille_k(int H) { return (H * H + 0.5) / 12.0; }
+
+TEST(PlanePoiseuille, TrtIsExactAtEveryWidth) {
+  for (int H : {4, 8, 16}) {
+    const double k = channel_k(plane_channel(H), trt(0.8));
+    const double exact = nodal_poiseuille_k(H);
+    std::printf("[ Poiseuille ] TRT H = %2d: k / ((H² + ½)/12) - 1 = %+.2e\n", H, k / exact - 1);
+    EXPECT_NEAR(k, exact, 1e-6 * exact) << H;
+  }
+}
+
+// BGK puts the wall τ-dependently off the half-way point: error ∝ 1/H² (second order), zero at
+// τ = ½ + √(3/16).
+TEST(PlanePoiseuille, BgkErrorIsSecondOrderInWidth) {
+  double previous = 0;
+  for (int H : {4, 8, 16}) {
+    const double error = channel_k(plane_channel(H), bgk(1.5)) / nodal_poiseuille_k(H) - 1;
+    std::printf("[ Poiseuille ] BGK tau 1.5, H = %2d: error %+.3e\n", H, error);
+    if (previous != 0) { EXPECT_NEAR(previous / error, 4.0, 0.2); }
+    previous = error;
+  }
+  // BGK at τ = ½ + √(3/16) has Λ = 3/16 and is exact too
+  EXPECT_NEAR(channel_k(plane_channel(8), bgk(0.5 + std::sqrt(3.0 / 16.0))), nodal_poiseuille_k(8), 1e-6 * nodal_poiseuille_k(8));
+}
+
+TEST(SquareDuct, TrtConvergesSecondOrderToSeriesSolution) {
+  const double exact = 0.0351443;  // k / L²
+  double previous = 0;
+  for (int L : {8, 16, 32}) {
+    const double error = channel_k(square_duct(L), trt(1.0)) / (exact * L * L) - 1;
+    std::printf("[ duct ] TRT L = %2d: k / (0.0351443 L²) - 1 = %+.3e\n", L, error);
+    if (previous != 0) {
+      EXPECT_GT(previous / error, 2.5) << "second order";
+    }
+    previous = error;
+  }
+  EXPECT_LT(std::abs(previous), 2e-3);
+}
+
+// TRT: k independent of τ (within 0.1% over [0.6, 1.5]); BGK's τ dependence recorded.
+TEST(SquareDuct, TrtPermeabilityDoesNotDependOnTau) {
+  const FluidDomain duct = square_duct(16);
+  const double k_ref = channel_k(duct, trt(1.0));
+  for (double tau : {0.6, 0.8, 1.2, 1.5}) {
+    const double k_trt = channel_k(duct, trt(tau)), k_bgk = channel_k(duct, bgk(tau));
+    std::printf("[ duct ] L = 16, tau %.1f: TRT k/k(1) - 1 = %+.2e, BGK %+.2e\n", tau, k_trt / k_ref - 1, k_bgk / k_ref - 1);
+    EXPECT_NEAR(k_trt, k_ref, 1e-3 * k_ref) << tau;
+  }
+}
