@@ -8,8 +8,10 @@ import statistics
 import sys
 import time
 
-import numpy as np
 from skimage.measure import euler_number, label
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), os.pardir, "scripts"))
+from metaimage import read_pore_mask  # noqa: E402
 
 out = sys.argv[1]
 
@@ -20,13 +22,6 @@ def medians(path):
         if b.get("aggregate_name") == "median":
             rows[b["run_name"].replace("/real_time", "")] = b["real_time"] / 1e3  # ms -> s
     return rows
-
-
-def read_pore(mhd):
-    header = dict(l.split(" = ", 1) for l in open(mhd).read().splitlines() if " = " in l)
-    nx, ny, nz = map(int, header["DimSize"].split())
-    data = np.fromfile(os.path.join(os.path.dirname(mhd), header["ElementDataFile"]), dtype=np.uint8)
-    return data.reshape(nz, ny, nx) == 0
 
 
 def skimage_seconds(pore, reps=5):
@@ -45,7 +40,7 @@ print("| image | voxels | seedfill | raster (1 / 2 thr) | OpenVDB (1 / 2 thr) | 
       "| Euler+label (1 thr) | scikit-image Euler+label | Euler+label / scikit-image | morph all / scikit-image (1 thr) |")
 print("|---|---|---|---|---|---|---|---|---|---|---|")
 for case in ("cell", "block"):
-    pore = read_pore(os.path.join(out, f"{case}.mhd"))
+    pore = read_pore_mask(os.path.join(out, f"{case}.mhd"))
     n = pore.size
     mv = lambda s: n / s / 1e6
     sk = skimage_seconds(pore)

@@ -85,7 +85,9 @@ std::array<std::int64_t, 256> pore_configuration_histogram(const Image& image) {
 }
 
 std::int64_t euler_number(const std::array<std::int64_t, 256>& histogram, int connectivity) {
-  const auto lut = euler_lut_times8(connectivity);
+  static const std::array<int, 256> lut6 = euler_lut_times8(6), lut26 = euler_lut_times8(26);
+  if (connectivity != 6 && connectivity != 26) throw std::invalid_argument("Euler connectivity must be 6 or 26");
+  const auto& lut = connectivity == 6 ? lut6 : lut26;
   std::int64_t sum8 = 0;
   for (int c = 0; c < 256; ++c) sum8 += histogram[static_cast<std::size_t>(c)] * lut[static_cast<std::size_t>(c)];
   if (sum8 % 8 != 0) throw std::logic_error("Euler number: window sum not a multiple of 8");

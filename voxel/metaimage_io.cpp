@@ -84,6 +84,15 @@ void expect_value(const std::map<std::string, HeaderEntry>& h, const std::string
                    fmt::format("shearperm reads {} = {}", key, *accepted.begin()));
 }
 
+/// A header value of three whitespace-separated finite numbers.
+std::array<double, 3> three_numbers(const HeaderEntry& entry, const std::string& file, const std::string& key) {
+  const auto fields = split_whitespace(entry.value);
+  if (fields.size() != 3) throw InputError(file, entry.line, key + " needs 3 numbers, got '" + entry.value + "'");
+  std::array<double, 3> v{};
+  for (int a = 0; a < 3; ++a) v[a] = parse_finite_double(fields[a], SourcePos{file, entry.line}, key);
+  return v;
+}
+
 }  // namespace
 
 Image read_metaimage(const fs::path& mhd_path) {
@@ -98,20 +107,14 @@ Image read_metaimage(const fs::path& mhd_path) {
 
   VoxelGrid g;
   const HeaderEntry& dims = require(h, "DimSize", file);
-  const auto dim_parts = split(dims.value, ' ');
-  std::vector<std::string_view> dim_fields;
-  for (auto p : dim_parts)
-    if (!trim(p).empty()) dim_fields.push_back(p);
+  const auto dim_fields = split_whitespace(dims.value);
   if (dim_fields.size() != 3) throw InputError(file, dims.line, "DimSize needs 3 integers, got '" + dims.value + "'");
   for (int a = 0; a < 3; ++a) g.n[a] = parse_positive_int(dim_fields[a], SourcePos{file, dims.line}, "DimSize");
 
   const auto* spacing = h.count("ElementSpacing") ? &h.at("ElementSpacing") : h.count("ElementSize") ? &h.at("ElementSize") : nullptr;
   std::array<double, 3> sp{1, 1, 1};
   if (spacing) {
-    std::string joined;
-    for (auto p : split(spacing->value, ' '))
-      if (!trim(p).empty()) joined += (joined.empty() ? "" : ",") + std::string(trim(p));
-    sp = parse_double_list<3>(joined, ',', SourcePos{file, spacing->line}, "ElementSpacing");
+    sp = three_numbers(*spacing, file, "ElementSpacing");
     if (!(sp[0] > 0) || std::abs(sp[1] - sp[0]) > 1e-9 * sp[0] || std::abs(sp[2] - sp[0]) > 1e-9 * sp[0])
       throw InputError(file, spacing->line, "ElementSpacing '" + spacing->value + "' is not one positive value repeated",
                        "shearperm needs cubic voxels; resample the image isotropically");
@@ -121,10 +124,7 @@ Image read_metaimage(const fs::path& mhd_path) {
   for (const char* key : {"Offset", "Position", "Origin"}) {
     const auto it = h.find(key);
     if (it == h.end()) continue;
-    std::string joined;
-    for (auto p : split(it->second.value, ' '))
-      if (!trim(p).empty()) joined += (joined.empty() ? "" : ",") + std::string(trim(p));
-    offset = parse_double_list<3>(joined, ',', SourcePos{file, it->second.line}, key);
+    offset = three_numbers(it->second, file, key);
     break;
   }
   for (int a = 0; a < 3; ++a) g.origin[a] = offset[a] - 0.5 * g.dx;

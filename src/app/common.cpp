@@ -5,11 +5,8 @@
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "core/parse.hpp"
-#include "core/progress.hpp"
 
 namespace shearperm::app {
-
-bool GlobalOptions::progress() const { return !quiet && Progress::stderr_is_tty(); }
 
 voxel::Box parse_box(const std::string& text, const std::string& option) {
   const auto v = parse_double_list<6>(text, ',', SourcePos{option, 0}, option);

@@ -19,7 +19,6 @@ namespace shearperm::app {
 struct GlobalOptions {
   int threads = 0;  // 0: OpenMP's default
   bool quiet = false;
-  bool progress() const;
 };
 
 /// One subcommand: its CLI11 node and what to run when it was chosen.

@@ -25,6 +25,14 @@ std::vector<std::string_view> split(std::string_view s, char sep) {
   }
 }
 
+std::vector<std::string_view> split_whitespace(std::string_view s) {
+  std::vector<std::string_view> out;
+  for (auto field : split(s, ' '))
+    for (auto part : split(field, '\t'))
+      if (!trim(part).empty()) out.push_back(trim(part));
+  return out;
+}
+
 double parse_finite_double(std::string_view text, const SourcePos& where, std::string_view field) {
   const std::string_view t = trim(text);
   double value = 0.0;
@@ -69,7 +77,6 @@ std::array<double, N> parse_double_list(std::string_view text, char sep, const S
   return out;
 }
 
-template std::array<double, 3> parse_double_list<3>(std::string_view, char, const SourcePos&, std::string_view);
 template std::array<double, 6> parse_double_list<6>(std::string_view, char, const SourcePos&, std::string_view);
 
 }  // namespace shearperm

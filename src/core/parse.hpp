@@ -20,6 +20,9 @@ std::string_view trim(std::string_view s);
 /// Splits on `sep` (no quoting: the project's CSV files hold numbers and plain names only).
 std::vector<std::string_view> split(std::string_view s, char sep);
 
+/// Splits on runs of spaces and tabs, dropping empty fields (MetaImage header values).
+std::vector<std::string_view> split_whitespace(std::string_view s);
+
 /// Parses a finite double; throws InputError("… 'field' is not a finite number …").
 double parse_finite_double(std::string_view text, const SourcePos& where, std::string_view field);
 

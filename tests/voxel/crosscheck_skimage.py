@@ -12,6 +12,9 @@ import tempfile
 import numpy as np
 from skimage.measure import euler_number, label
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), os.pardir, os.pardir, "scripts"))
+from metaimage import read_pore_mask  # noqa: E402
+
 binary = sys.argv[1]
 work = tempfile.mkdtemp(prefix="shearperm-skimage-")
 
@@ -21,13 +24,6 @@ def sh(*args):
     if res.returncode != 0:
         sys.exit(f"{args}: {res.stderr}")
     return json.loads(res.stdout)
-
-
-def read_pore(mhd):
-    header = dict(l.split(" = ", 1) for l in open(mhd).read().splitlines() if " = " in l)
-    nx, ny, nz = map(int, header["DimSize"].split())
-    data = np.fromfile(os.path.join(os.path.dirname(mhd), header["ElementDataFile"]), dtype=np.uint8)
-    return data.reshape(nz, ny, nx) == 0  # x fastest
 
 
 cases = []
@@ -55,7 +51,7 @@ for csv, dx in cases:
         mhd = os.path.join(work, f"{os.path.basename(csv)}-{dx}.mhd")
         sh("voxelize", csv, "--voxel", dx, "--method", "raster", "-o", mhd)
     ours = sh("morph", mhd)
-    pore = read_pore(mhd)
+    pore = read_pore_mask(mhd)
     e6, e26 = euler_number(pore, connectivity=1), euler_number(pore, connectivity=3)
     labels = label(pore, connectivity=1)
     perc = {}
