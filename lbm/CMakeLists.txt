@@ -1,6 +1,9 @@
 # shearperm_lbm: D3Q19 lattice Boltzmann on binary images (knows images, not spheres; core only).
 add_library(shearperm_lbm
   fluid_domain.cpp
-  body_force_flow.cpp)
+  body_force_flow.cpp
+  percolation.cpp
+  permeability.cpp
+  vti_writer.cpp)
 target_include_directories(shearperm_lbm PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(shearperm_lbm PUBLIC shearperm_core OpenMP::OpenMP_CXX)

@@ -27,10 +27,26 @@ struct FlowField {
   bool converged = false;
   double relative_change = 0;
   double max_speed = 0;
+  // Σ over fluid nodes of 2 ε_ij ε_ij (Eq. 14, lattice units), the strain rate taken locally from the
+  // non-equilibrium second moment, ε = -3ω+/(2ρ) Σ_q c c (f_q - f_q^eq) (the O(F u) forcing correction
+  // is dropped: it is ~1e-4 of the moment at the velocities used)
+  double dissipation = 0;
 };
 
-/// Runs to steady state. Throws std::runtime_error on divergence (a non-finite velocity).
+/// Largest Mach number tolerated before a run is stopped (compressibility error grows as Ma²).
+inline constexpr double kMaxMach = 0.1;
+
+/// Throws std::runtime_error naming the cause and the remedy for a non-finite field, Mach number
+/// above kMaxMach, or a density outside [0.5, 2].
+void check_stability(double max_speed, double rho_min, double rho_max, long step);
+
+/// Runs to steady state. Throws std::runtime_error on divergence (see check_stability).
 FlowField solve_body_force_flow(const FluidDomain& domain, const BodyForceSettings& settings);
+
+/// Permeability from the dissipation: by the power balance of steady Stokes flow,
+/// ν Σ 2ε:ε = F · Σ u, so ν² D / (F² V) equals k; the difference from `permeability_lattice`
+/// measures the discretization.
+double permeability_from_dissipation(const FlowField& flow, const BodyForceSettings& settings, int axis, std::size_t voxels);
 
 /// Permeability in lattice units² along the force: k = ν ρ0 <u>_superficial / F (Darcy, ρ0 = 1).
 double permeability_lattice(const FlowField& flow, const BodyForceSettings& settings, int axis);

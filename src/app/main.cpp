@@ -25,6 +25,7 @@ int main(int argc, char** argv) {
       app::add_morph(root, global),
       app::add_surface_reference(root, global),
       app::add_sample_packing(root, global),
+      app::add_perm(root, global),
   };
 
   CLI11_PARSE(root, argc, argv);

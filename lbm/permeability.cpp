@@ -1,0 +1,110 @@
+#include "lbm/permeability.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+#include "lbm/d3q19.hpp"
+#include "lbm/percolation.hpp"
+
+namespace shearperm::lbm {
+namespace {
+
+void validate(const PermeabilityRequest& r) {
+  const std::int64_t voxels = r.n[0] * r.n[1] * r.n[2];
+  if (voxels <= 0 || static_cast<std::int64_t>(r.solid.size()) != voxels) throw std::invalid_argument("the image is empty");
+  if (r.axis < 0 || r.axis > 2) throw std::invalid_argument("--axis must be x, y or z");
+  if (!(r.tau > 0.5)) throw std::invalid_argument("--tau must exceed 0.5 (viscosity (tau - 1/2)/3 must be positive)");
+  if (!(r.force > 0)) throw std::invalid_argument("--force must be positive");
+  if (r.max_steps <= 0 || r.check_every <= 0) throw std::invalid_argument("--max-steps must be positive");
+  if (!(r.tolerance > 0)) throw std::invalid_argument("--tol must be positive");
+  bool any_pore = false;
+  for (std::uint8_t v : r.solid) any_pore = any_pore || v == 0;
+  if (!any_pore) throw std::invalid_argument("the image is all solid: there is no pore space to flow through");
+}
+
+Relaxation relaxation_for(const PermeabilityRequest& r) {
+  return r.collision == Collision::bgk ? bgk(r.tau) : trt(r.tau, r.magic);
+}
+
+double pore_fraction(const std::vector<std::uint8_t>& solid) {
+  std::size_t pores = 0;
+  for (std::uint8_t v : solid) pores += v == 0;
+  return static_cast<double>(pores) / static_cast<double>(solid.size());
+}
+
+}  // namespace
+
+std::vector<std::uint8_t> mirror_along(const std::array<std::int64_t, 3>& n, const std::vector<std::uint8_t>& solid, int axis) {
+  std::array<std::int64_t, 3> m = n;
+  m[axis] *= 2;
+  std::vector<std::uint8_t> out(static_cast<std::size_t>(m[0] * m[1] * m[2]));
+  for (std::int64_t k = 0; k < m[2]; ++k)
+    for (std::int64_t j = 0; j < m[1]; ++j)
+      for (std::int64_t i = 0; i < m[0]; ++i) {
+        std::int64_t x[3] = {i, j, k};
+        if (x[axis] >= n[axis]) x[axis] = 2 * n[axis] - 1 - x[axis];
+        out[static_cast<std::size_t>(i + m[0] * (j + m[1] * k))] = solid[static_cast<std::size_t>(x[0] + n[0] * (x[1] + n[1] * x[2]))];
+      }
+  return out;
+}
+
+PermeabilityResult compute_permeability(const PermeabilityRequest& r) {
+  const auto start = std::chrono::steady_clock::now();
+  validate(r);
+  PermeabilityResult out;
+  out.porosity = pore_fraction(r.solid);
+  const int a1 = (r.axis + 1) % 3, a2 = (r.axis + 2) % 3;
+  out.area = static_cast<double>(r.n[a1] * r.n[a2]) * r.dx * r.dx;
+
+  // phase 1: only the pore space connected from inlet to outlet carries flow
+  const std::array<bool, 3> periodic{true, true, true};
+  const PercolatingPores pores = keep_percolating_pores(r.n, r.solid, r.axis, periodic);
+  out.percolating_porosity = static_cast<double>(pores.kept) / static_cast<double>(r.solid.size());
+  out.percolating = pores.percolating();
+  out.n = r.n;
+  out.length = static_cast<double>(r.n[r.axis]) * r.dx;
+  if (!out.percolating) {
+    out.converged = true;  // k = 0 is exact: no path from inlet to outlet
+    out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return out;
+  }
+
+  // phase 2: the simulated domain (fully periodic, driven by a body force; optionally mirrored)
+  std::vector<std::uint8_t> mask = pores.solid;
+  if (r.mirror) {
+    mask = mirror_along(r.n, mask, r.axis);
+    out.n[r.axis] *= 2;
+  }
+  const FluidDomain domain = build_fluid_domain(out.n, mask, periodic);
+
+  // phase 3: solve
+  BodyForceSettings s;
+  s.relaxation = relaxation_for(r);
+  s.force = {0, 0, 0};
+  s.force[r.axis] = r.force;
+  s.max_steps = r.max_steps;
+  s.check_every = r.check_every;
+  s.tolerance = r.tolerance;
+  const auto t_solve = std::chrono::steady_clock::now();
+  out.flow = solve_body_force_flow(domain, s);
+  const double solve_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_solve).count();
+
+  // phase 4: evaluate (Eq. 13 with the superficial velocity over the whole image; Eq. 14)
+  out.converged = out.flow.converged;
+  out.steps = out.flow.steps;
+  out.relative_change = out.flow.relative_change;
+  out.k_lattice = permeability_lattice(out.flow, s, r.axis);
+  out.k = out.k_lattice * r.dx * r.dx;
+  out.k_dissipation = permeability_from_dissipation(out.flow, s, r.axis, domain.voxels()) * r.dx * r.dx;
+  out.max_mach = out.flow.max_speed / std::sqrt(kCs2);
+  const double interstitial = out.flow.superficial[r.axis] * static_cast<double>(domain.voxels()) / static_cast<double>(domain.nodes());
+  out.reynolds = interstitial * std::sqrt(std::max(out.k_lattice, 0.0)) / s.relaxation.viscosity();
+  out.fluid_nodes = static_cast<std::int64_t>(domain.nodes());
+  out.mflups = static_cast<double>(domain.nodes()) * static_cast<double>(out.steps) / solve_s / 1e6;
+  out.voxel_of_node = domain.voxel_of_node;
+  out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return out;
+}
+
+}  // namespace shearperm::lbm

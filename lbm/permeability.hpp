@@ -1,0 +1,68 @@
+#pragma once
+// Permeability of a binary image along one axis (paper Eq. 13), its validity, and the dissipation
+// estimate (Eq. 14). compute_permeability() runs as its named phases: validate the request, keep the
+// percolating pores, make the domain (mirrored if asked), solve, evaluate.
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "lbm/body_force_flow.hpp"
+
+namespace shearperm::lbm {
+
+enum class Collision { bgk, trt };
+enum class Boundary { periodic };  // `pressure` follows (issue 3)
+
+struct PermeabilityRequest {
+  std::array<std::int64_t, 3> n{0, 0, 0};
+  std::vector<std::uint8_t> solid;  // non-zero = solid, x fastest
+  double dx = 1;                    // voxel edge [m]
+  int axis = 0;
+  Collision collision = Collision::trt;
+  double tau = 1.0;
+  double magic = 3.0 / 16.0;        // TRT Λ
+  Boundary boundary = Boundary::periodic;
+  bool mirror = false;              // periodic only: append the image reflected along the axis
+  double force = 1e-5;              // body force density, lattice units
+  long max_steps = 100000;
+  long check_every = 100;
+  double tolerance = 1e-6;          // relative change of k between checks
+};
+
+struct PermeabilityResult {
+  bool percolating = false;
+  bool converged = false;
+  double k = 0;                  // [m²]
+  double k_lattice = 0;          // [voxels²]
+  double k_dissipation = 0;      // [m²], the same k from Eq. 14 through the power balance
+  double porosity = 0;           // of the image as given
+  double percolating_porosity = 0;
+  long steps = 0;
+  double relative_change = 0;
+  double max_mach = 0;
+  double reynolds = 0;           // interstitial velocity · √k / ν
+  double length = 0;             // [m] along the axis, over which the drive acts
+  double area = 0;               // [m²] normal to the axis, for the superficial velocity
+  std::int64_t fluid_nodes = 0;
+  double mflups = 0;
+  double wall_s = 0;
+  std::array<std::int64_t, 3> n{0, 0, 0};  // domain simulated (mirrored: twice the axis length)
+  std::vector<std::int64_t> voxel_of_node; // for the velocity field output
+  FlowField flow;
+};
+
+/// Throws std::invalid_argument (naming the option to change) for: an empty image or a size
+/// mismatch, an all-solid image, axis outside 0..2, tau <= 0.5, force <= 0, max_steps <= 0,
+/// tolerance <= 0; std::runtime_error when the run diverges. A non-percolating image returns
+/// k = 0 with percolating = false, without running.
+PermeabilityResult compute_permeability(const PermeabilityRequest& request);
+
+/// Darcy (1 darcy = 9.869233e-13 m²).
+inline constexpr double kDarcy = 9.869233e-13;
+
+/// The image reflected along `axis` appended to itself (length 2·n[axis]), which makes a
+/// non-periodic image periodic along the flow.
+std::vector<std::uint8_t> mirror_along(const std::array<std::int64_t, 3>& n, const std::vector<std::uint8_t>& solid, int axis);
+
+}  // namespace shearperm::lbm

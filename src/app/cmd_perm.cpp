@@ -1,0 +1,81 @@
+// shearperm perm IMG.mhd --axis x|y|z [--collision bgk|trt] [--tau T] [--bc periodic] [--mirror] [--tol E] [--vti F]
+#include "common.hpp"
+#include "core/error.hpp"
+#include "lbm/permeability.hpp"
+#include "lbm/vti_writer.hpp"
+#include "voxel/metaimage_io.hpp"
+
+namespace shearperm::app {
+namespace {
+struct PermOptions {
+  std::string image, axis = "x", collision = "trt", bc = "periodic", vti, output;
+  lbm::PermeabilityRequest request;
+};
+
+int axis_index(const std::string& axis) { return axis == "x" ? 0 : axis == "y" ? 1 : 2; }
+}  // namespace
+
+Subcommand add_perm(CLI::App& root, const GlobalOptions&) {
+  auto opt = std::make_shared<PermOptions>();
+  auto& r = opt->request;
+  CLI::App* cmd = root.add_subcommand("perm", "lattice Boltzmann (D3Q19) permeability of a binary image along one axis");
+  cmd->add_option("image", opt->image, "binary image IMG.mhd (0 pore, 255 solid)")->required();
+  cmd->add_option("--axis", opt->axis, "flow axis")->capture_default_str()->check(CLI::IsMember({"x", "y", "z"}));
+  cmd->add_option("--collision", opt->collision, "bgk (the paper's) or trt (tau-independent k)")->capture_default_str()->check(CLI::IsMember({"bgk", "trt"}));
+  cmd->add_option("--tau", r.tau, "relaxation time (viscosity (tau - 1/2)/3)")->capture_default_str();
+  cmd->add_option("--magic", r.magic, "TRT magic parameter Λ")->capture_default_str();
+  cmd->add_option("--bc", opt->bc, "periodic: fully periodic, driven by a body force")->capture_default_str()->check(CLI::IsMember({"periodic"}));
+  cmd->add_flag("--mirror", r.mirror, "with --bc periodic: append the image mirrored along the axis");
+  cmd->add_option("--force", r.force, "body force density, lattice units")->capture_default_str();
+  cmd->add_option("--tol", r.tolerance, "converged when k changes by less than this between checks")->capture_default_str();
+  cmd->add_option("--check-every", r.check_every, "steps between convergence checks")->capture_default_str();
+  cmd->add_option("--max-steps", r.max_steps, "step limit")->capture_default_str();
+  cmd->add_option("--vti", opt->vti, "write the velocity field (VTK ImageData) here");
+  cmd->add_option("-o,--output", opt->output, "also write the JSON here");
+  return {cmd, [opt] {
+    auto r = opt->request;
+    const voxel::Image image = voxel::read_metaimage(opt->image);
+    r.n = image.grid.n;
+    r.solid = image.data;
+    r.dx = image.grid.dx;
+    r.axis = axis_index(opt->axis);
+    r.collision = opt->collision == "bgk" ? lbm::Collision::bgk : lbm::Collision::trt;
+    lbm::PermeabilityResult res;
+    try {
+      res = lbm::compute_permeability(r);
+    } catch (const std::invalid_argument& e) {
+      throw InputError(opt->image, 0, e.what());
+    }
+    if (!opt->vti.empty() && res.percolating) {
+      const double nu = r.collision == lbm::Collision::bgk ? lbm::bgk(r.tau).viscosity() : lbm::trt(r.tau, r.magic).viscosity();
+      lbm::write_velocity_vti(opt->vti, res.n, r.dx, image.grid.origin, res.voxel_of_node, res.flow.ux, res.flow.uy, res.flow.uz,
+                              nu / r.force * r.dx * r.dx);
+    }
+    emit_json({{"k", res.k},
+               {"k_darcy", res.k / lbm::kDarcy},
+               {"k_dissipation", res.k_dissipation},
+               {"dissipation", res.k_dissipation},
+               {"percolating", res.percolating},
+               {"converged", res.converged},
+               {"steps", res.steps},
+               {"relative_change", res.relative_change},
+               {"porosity", res.porosity},
+               {"percolating_porosity", res.percolating_porosity},
+               {"max_mach", res.max_mach},
+               {"reynolds", res.reynolds},
+               {"length", res.length},
+               {"area", res.area},
+               {"axis", opt->axis},
+               {"collision", opt->collision},
+               {"tau", r.tau},
+               {"bc", opt->bc},
+               {"mirror", r.mirror},
+               {"fluid_nodes", res.fluid_nodes},
+               {"mflups", res.mflups},
+               {"wall_s", res.wall_s},
+               {"image", opt->image}},
+              opt->output);
+  }};
+}
+
+}  // namespace shearperm::app
