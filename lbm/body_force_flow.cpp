@@ -1,5 +1,6 @@
 #include "lbm/body_force_flow.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -9,10 +10,22 @@
 namespace shearperm::lbm {
 namespace {
 
-/// Collides one node's pulled populations in place (TRT; BGK when ω+ = ω-) and returns its moments.
-struct Moments {
-  double rho, u[3];
-};
+constexpr std::size_t kBlock = 128;  // nodes per block of the update
+
+/// For each (q, node), the index in the population array that streaming pulls from: population q of
+/// the upstream node, or, where that is a wall, the node's own opposite population (half-way
+/// bounce-back). One branch-free gather per population in the update.
+std::vector<std::uint32_t> pull_table(const FluidDomain& d) {
+  const std::size_t N = d.nodes();
+  if (kQ * N > std::size_t{UINT32_MAX}) throw std::runtime_error("too many fluid nodes for 32-bit population indices");
+  std::vector<std::uint32_t> pull(kQ * N);
+  for (int q = 0; q < kQ; ++q)
+    for (std::size_t n = 0; n < N; ++n) {
+      const std::int32_t up = d.upstream[q * N + n];
+      pull[q * N + n] = static_cast<std::uint32_t>(up >= 0 ? q * N + static_cast<std::size_t>(up) : static_cast<std::size_t>(opposite(q)) * N + n);
+    }
+  return pull;
+}
 
 /// 2 ε:ε at one node from its pre-collision populations (see FlowField::dissipation).
 double local_dissipation(const double (&f)[kQ], const Relaxation& r, const std::array<double, 3>& F) {
@@ -37,37 +50,48 @@ double local_dissipation(const double (&f)[kQ], const Relaxation& r, const std::
   return sum;
 }
 
-Moments collide(double (&f)[kQ], const Relaxation& r, const std::array<double, 3>& F) {
-  double rho = 0, j[3] = {0, 0, 0};
+/// TRT collision (BGK when ω+ = ω-) with Guo forcing on a block of nodes held as buf[q][i]: every
+/// operation is a loop over i, which the compiler vectorizes. Writes the moments when asked.
+#if defined(__GNUC__) && defined(__x86_64__) && !defined(__clang__)
+__attribute__((target_clones("avx2", "default")))
+#endif
+void collide_block(double (&buf)[kQ][kBlock], std::size_t count, const Relaxation& r, const std::array<double, 3>& F,
+                   double* rho_out, double* ux_out, double* uy_out, double* uz_out) {
+  double rho[kBlock], u0[kBlock], u1[kBlock], u2[kBlock], uu15[kBlock], uF3[kBlock];
+  for (std::size_t i = 0; i < count; ++i) rho[i] = u0[i] = u1[i] = u2[i] = 0;
   for (int q = 0; q < kQ; ++q) {
-    rho += f[q];
-    for (int a = 0; a < 3; ++a) j[a] += f[q] * kC[q][a];
+    const double c0 = kC[q][0], c1 = kC[q][1], c2 = kC[q][2];
+    for (std::size_t i = 0; i < count; ++i) {
+      rho[i] += buf[q][i];
+      u0[i] += c0 * buf[q][i], u1[i] += c1 * buf[q][i], u2[i] += c2 * buf[q][i];
+    }
   }
-  Moments m{rho, {(j[0] + 0.5 * F[0]) / rho, (j[1] + 0.5 * F[1]) / rho, (j[2] + 0.5 * F[2]) / rho}};
-  const double uu = m.u[0] * m.u[0] + m.u[1] * m.u[1] + m.u[2] * m.u[2];
-  const double uF = m.u[0] * F[0] + m.u[1] * F[1] + m.u[2] * F[2];
-  double feq[kQ], src_sym[kQ], src_anti[kQ];
-  for (int q = 0; q < kQ; ++q) {
-    const double cu = kC[q][0] * m.u[0] + kC[q][1] * m.u[1] + kC[q][2] * m.u[2];
-    const double cF = kC[q][0] * F[0] + kC[q][1] * F[1] + kC[q][2] * F[2];
-    feq[q] = kW[q] * rho * (1.0 + 3.0 * cu + 4.5 * cu * cu - 1.5 * uu);
-    src_sym[q] = kW[q] * (9.0 * cu * cF - 3.0 * uF);  // Guo forcing, even part
-    src_anti[q] = kW[q] * 3.0 * cF;                   // odd part
+  for (std::size_t i = 0; i < count; ++i) {
+    const double inv = 1.0 / rho[i];
+    u0[i] = (u0[i] + 0.5 * F[0]) * inv, u1[i] = (u1[i] + 0.5 * F[1]) * inv, u2[i] = (u2[i] + 0.5 * F[2]) * inv;
+    uu15[i] = 1.5 * (u0[i] * u0[i] + u1[i] * u1[i] + u2[i] * u2[i]);
+    uF3[i] = 3.0 * (u0[i] * F[0] + u1[i] * F[1] + u2[i] * F[2]);
   }
-  const double wp = r.omega_plus, wm = r.omega_minus;
-  // rest population: symmetric only
-  f[0] += -wp * (f[0] - feq[0]) + (1 - 0.5 * wp) * src_sym[0];
+  if (rho_out)
+    for (std::size_t i = 0; i < count; ++i) rho_out[i] = rho[i], ux_out[i] = u0[i], uy_out[i] = u1[i], uz_out[i] = u2[i];
+  const double wp = r.omega_plus, wm = r.omega_minus, gp = 1 - 0.5 * wp, gm = 1 - 0.5 * wm;
+  for (std::size_t i = 0; i < count; ++i)
+    buf[0][i] += -wp * (buf[0][i] - kW[0] * rho[i] * (1.0 - uu15[i])) - gp * kW[0] * uF3[i];
   for (int q = 1; q < kQ; q += 2) {
-    const int o = q + 1;
-    const double fp = 0.5 * (f[q] + f[o]), fm = 0.5 * (f[q] - f[o]);
-    const double ep = 0.5 * (feq[q] + feq[o]), em = 0.5 * (feq[q] - feq[o]);
-    const double sp = (1 - 0.5 * wp) * src_sym[q];  // src_sym is even: equal for q and o
-    const double sm = (1 - 0.5 * wm) * src_anti[q]; // src_anti is odd
-    const double dp = -wp * (fp - ep) + sp, dm = -wm * (fm - em) + sm;
-    f[q] += dp + dm;
-    f[o] += dp - dm;
+    const double c0 = kC[q][0], c1 = kC[q][1], c2 = kC[q][2], w = kW[q];
+    const double cF = c0 * F[0] + c1 * F[1] + c2 * F[2];
+    double* fq = buf[q];
+    double* fo = buf[q + 1];
+    for (std::size_t i = 0; i < count; ++i) {
+      const double cu = c0 * u0[i] + c1 * u1[i] + c2 * u2[i];
+      const double even_eq = w * rho[i] * (1.0 + 4.5 * cu * cu - uu15[i]), odd_eq = w * rho[i] * 3.0 * cu;
+      const double even = 0.5 * (fq[i] + fo[i]), odd = 0.5 * (fq[i] - fo[i]);
+      const double d_even = -wp * (even - even_eq) + gp * w * (9.0 * cu * cF - uF3[i]);
+      const double d_odd = -wm * (odd - odd_eq) + gm * w * 3.0 * cF;
+      fq[i] += d_even + d_odd;
+      fo[i] += d_even - d_odd;
+    }
   }
-  return m;
 }
 
 }  // namespace
@@ -85,6 +109,7 @@ void check_stability(double max_speed, double rho_min, double rho_max, long step
 
 FlowField solve_body_force_flow(const FluidDomain& d, const BodyForceSettings& s) {
   const std::size_t N = d.nodes();
+  const std::vector<std::uint32_t> pull = pull_table(d);
   std::vector<double> a(kQ * N), b(kQ * N);
   for (int q = 0; q < kQ; ++q)
     for (std::size_t n = 0; n < N; ++n) a[q * N + n] = kW[q];  // rest at ρ = 1
@@ -96,19 +121,23 @@ FlowField solve_body_force_flow(const FluidDomain& d, const BodyForceSettings& s
                                                                                                                 : 2;
   for (out.steps = 1; out.steps <= s.max_steps; ++out.steps) {
     const bool record = out.steps % s.check_every == 0;
+    // Blocks of nodes: gather one direction at a time into a small buffer, collide from it, write one
+    // direction at a time. Two memory streams per phase instead of 57 at once, which the hardware
+    // prefetchers cannot follow (measured: ~2x on this machine).
+    const std::size_t blocks = (N + kBlock - 1) / kBlock;
 #pragma omp parallel for schedule(static)
-    for (std::size_t n = 0; n < N; ++n) {
-      double f[kQ];
+    for (std::size_t blk = 0; blk < blocks; ++blk) {
+      const std::size_t n0 = blk * kBlock, count = std::min(kBlock, N - n0);
+      double buf[kQ][kBlock];
       for (int q = 0; q < kQ; ++q) {
-        const std::int32_t up = d.upstream[q * N + n];
-        f[q] = up >= 0 ? a[q * N + static_cast<std::size_t>(up)] : a[static_cast<std::size_t>(opposite(q)) * N + n];
+        const std::uint32_t* from = &pull[q * N + n0];
+        for (std::size_t i = 0; i < count; ++i) buf[q][i] = a[from[i]];
       }
-      const Moments m = collide(f, s.relaxation, s.force);
-      for (int q = 0; q < kQ; ++q) b[q * N + n] = f[q];
-      if (record) {
-        out.rho[n] = m.rho;
-        out.ux[n] = m.u[0], out.uy[n] = m.u[1], out.uz[n] = m.u[2];
-      }
+      if (record)
+        collide_block(buf, count, s.relaxation, s.force, &out.rho[n0], &out.ux[n0], &out.uy[n0], &out.uz[n0]);
+      else
+        collide_block(buf, count, s.relaxation, s.force, nullptr, nullptr, nullptr, nullptr);
+      for (int q = 0; q < kQ; ++q) std::copy(buf[q], buf[q] + count, &b[q * N + n0]);
     }
     a.swap(b);
     if (!record) continue;
@@ -133,10 +162,7 @@ FlowField solve_body_force_flow(const FluidDomain& d, const BodyForceSettings& s
   // dissipation from the populations the next step would collide (fixed node order: deterministic)
   for (std::size_t n = 0; n < N; ++n) {
     double f[kQ];
-    for (int q = 0; q < kQ; ++q) {
-      const std::int32_t up = d.upstream[q * N + n];
-      f[q] = up >= 0 ? a[q * N + static_cast<std::size_t>(up)] : a[static_cast<std::size_t>(opposite(q)) * N + n];
-    }
+    for (int q = 0; q < kQ; ++q) f[q] = a[pull[q * N + n]];
     out.dissipation += local_dissipation(f, s.relaxation, s.force);
   }
   return out;

@@ -1,7 +1,8 @@
 #pragma once
 // Steady flow driven by a uniform body force on a FluidDomain (the `--bc periodic` set-up): fused
-// pull-streaming and collision on two lattices, structure of arrays, OpenMP over nodes; half-way
-// bounce-back where the upstream node is a wall; Guo et al. (2002) forcing split into its symmetric
+// pull-streaming and collision on two lattices, structure of arrays, OpenMP over blocks of nodes,
+// one branch-free gather per population (half-way bounce-back folded into the pull table), the
+// collision vectorized over each block; Guo et al. (2002) forcing split into its symmetric
 // and antisymmetric parts for TRT. Deterministic for a thread count (no reductions in the update;
 // the convergence check sums in node order).
 #include <array>
