@@ -10,7 +10,7 @@ target_link_libraries(test_voxel PRIVATE shearperm_voxel GTest::gtest_main)
 target_compile_definitions(test_voxel PRIVATE SHEARPERM_TEST_TMP="${CMAKE_BINARY_DIR}/test-tmp")
 gtest_discover_tests(test_voxel PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
-add_executable(test_lbm lbm/test_channel_flows.cpp)
+add_executable(test_lbm lbm/test_channel_flows.cpp lbm/test_permeability.cpp)
 target_link_libraries(test_lbm PRIVATE shearperm_lbm GTest::gtest_main)
 gtest_discover_tests(test_lbm PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 

@@ -81,6 +81,22 @@ else:
         if key not in m:
             failures.append(f"morph JSON lacks {key}")
 
+    # perm: bad options and images with nothing to simulate
+    ok_img = os.path.join(work, "ok.mhd")
+    expect_failure("perm tau <= 0.5", ["perm", ok_img, "--tau", "0.5"], "--tau")
+    expect_failure("perm wrong axis", ["perm", ok_img, "--axis", "w"], "--axis")
+    write("solid.raw", b"\xff" * 1000, "wb")
+    expect_failure("perm all solid", ["perm", write("solid.mhd", header.replace("ok.raw", "solid.raw"))], "all solid")
+    res = run("perm", ok_img, "--axis", "z", "--max-steps", "300")
+    if res.returncode != 0:
+        failures.append(f"perm on a good image failed: {res.stderr}")
+    else:
+        p = json.loads(res.stdout)
+        for key in ("k", "k_darcy", "converged", "steps", "porosity", "mflups", "wall_s", "dissipation", "percolating",
+                    "relative_change", "max_mach", "reynolds", "length", "area"):
+            if key not in p:
+                failures.append(f"perm JSON lacks {key}")
+
 if failures:
     print("\n".join(failures))
     print(f"0 passed, {len(failures)} failed")

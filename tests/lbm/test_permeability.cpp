@@ -1,0 +1,146 @@
+// The permeability driver: percolating pore extraction (D3Q19 links), mirroring, SI units,
+// the dissipation estimate (Eq. 14) and the validity checks that stop bad runs.
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+#include <gtest/gtest.h>
+
+#include "lbm/percolation.hpp"
+#include "lbm/permeability.hpp"
+
+using namespace shearperm::lbm;
+
+namespace {
+using Dims = std::array<std::int64_t, 3>;
+std::size_t at(const Dims& n, std::int64_t i, std::int64_t j, std::int64_t k) { return static_cast<std::size_t>(i + n[0] * (j + n[1] * k)); }
+
+/// Solid block with a square pore channel of side L along x, one voxel of wall on each side.
+PermeabilityRequest duct_request(int L, int length = 2) {
+  PermeabilityRequest r;
+  r.n = {length, L + 2, L + 2};
+  r.solid.assign(static_cast<std::size_t>(length * (L + 2) * (L + 2)), 255);
+  for (std::int64_t k = 1; k <= L; ++k)
+    for (std::int64_t j = 1; j <= L; ++j)
+      for (std::int64_t i = 0; i < length; ++i) r.solid[at(r.n, i, j, k)] = 0;
+  r.dx = 1e-5;
+  r.tolerance = 1e-10;
+  r.max_steps = 200000;
+  return r;
+}
+}  // namespace
+
+TEST(Percolation, LinksAreTheLatticeOwnFaceAndEdgeNeighbours) {
+  // two pore voxels per layer along x, stepping diagonally: edge-connected (a D3Q19 link) in (x, y)
+  const Dims n{4, 4, 1};
+  std::vector<std::uint8_t> solid(16, 255);
+  for (int i = 0; i < 4; ++i) solid[at(n, i, i, 0)] = 0;
+  EXPECT_EQ(keep_percolating_pores(n, solid, 0, {false, false, false}).kept, 4);
+  // the same staircase in 3D, each step along (1, 1, 1): corner contacts only, no D3Q19 link
+  const Dims m{4, 4, 4};
+  std::vector<std::uint8_t> corner(64, 255);
+  for (int i = 0; i < 4; ++i) corner[at(m, i, i, i)] = 0;
+  const auto p = keep_percolating_pores(m, corner, 0, {false, false, false});
+  EXPECT_FALSE(p.percolating());
+  EXPECT_EQ(p.removed, 4);
+}
+
+TEST(Percolation, IsolatedPoresAreRemovedDeadEndsKept) {
+  PermeabilityRequest r = duct_request(4, 10);
+  // a thicker wall holding an isolated pore (two voxels from the channel: no D3Q19 link) and a
+  // dead end (a pore pocket opening into the channel)
+  r.n = {10, 9, 9};
+  std::vector<std::uint8_t> thick(10 * 9 * 9, 255);
+  for (std::int64_t k = 1; k <= 4; ++k)
+    for (std::int64_t j = 1; j <= 4; ++j)
+      for (std::int64_t i = 0; i < 10; ++i) thick[at(r.n, i, j, k)] = 0;
+  thick[at(r.n, 5, 7, 7)] = 0;  // isolated
+  thick[at(r.n, 3, 5, 2)] = 0;  // dead end off the channel wall y = 4
+  r.solid = thick;
+  const auto p = keep_percolating_pores(r.n, r.solid, 0, {false, false, false});
+  EXPECT_EQ(p.kept, 10 * 16 + 1);  // the dead end is connected to both faces through the channel
+  EXPECT_EQ(p.removed, 1);
+  // blocked channel: nothing percolates, the driver returns k = 0 without running
+  for (std::int64_t k = 1; k <= 4; ++k)
+    for (std::int64_t j = 1; j <= 4; ++j) r.solid[at(r.n, 5, j, k)] = 255;
+  const PermeabilityResult res = compute_permeability(r);
+  EXPECT_FALSE(res.percolating);
+  EXPECT_EQ(res.k, 0.0);
+  EXPECT_EQ(res.steps, 0);
+  EXPECT_TRUE(std::isfinite(res.k));
+}
+
+TEST(Permeability, DuctInSquareMetresAndDarcy) {
+  const int L = 16;
+  const PermeabilityRequest r = duct_request(L);
+  const PermeabilityResult res = compute_permeability(r);
+  ASSERT_TRUE(res.converged);
+  // superficial velocity over the whole image (walls included): k_image = k_duct · L² / (L + 2)²
+  const double k_duct = res.k * (L + 2) * (L + 2) / (L * L);
+  EXPECT_NEAR(k_duct / (0.0351443 * L * L * r.dx * r.dx), 1.0, 5e-3);
+  EXPECT_DOUBLE_EQ(res.area, (L + 2) * (L + 2) * r.dx * r.dx);
+  EXPECT_DOUBLE_EQ(res.length, 2 * r.dx);
+  EXPECT_LT(res.max_mach, 0.01);
+  EXPECT_GT(res.mflups, 0.0);
+}
+
+// Eq. 14 through the power balance ν Σ 2ε:ε = F·Σu gives k again; the strain rate from the
+// non-equilibrium moment is least accurate next to walls, so the two converge with resolution.
+TEST(Permeability, DissipationEstimateConvergesToDarcyEstimate) {
+  double previous = 1;
+  for (int L : {8, 16, 32}) {
+    const PermeabilityResult res = compute_permeability(duct_request(L));
+    const double gap = std::abs(res.k_dissipation / res.k - 1);
+    std::printf("[ dissipation ] duct L = %2d: k_dissipation / k - 1 = %+.3e\n", L, res.k_dissipation / res.k - 1);
+    EXPECT_LT(gap, previous);
+    previous = gap;
+  }
+  EXPECT_LT(previous, 0.02);
+}
+
+// A duct is symmetric under reflection along its axis: mirroring doubles the length, not k.
+TEST(Permeability, MirroringASymmetricImageKeepsK) {
+  PermeabilityRequest r = duct_request(8, 3);
+  const double k = compute_permeability(r).k;
+  r.mirror = true;
+  const PermeabilityResult mirrored = compute_permeability(r);
+  EXPECT_NEAR(mirrored.k, k, 1e-9 * k);
+  EXPECT_EQ(mirrored.n[0], 6);
+  EXPECT_EQ(mirror_along({2, 1, 1}, {0, 255}, 0), (std::vector<std::uint8_t>{0, 255, 255, 0}));
+}
+
+TEST(Permeability, BadRequestsAreRefused) {
+  PermeabilityRequest r = duct_request(4);
+  auto expect_refused = [](PermeabilityRequest bad, const std::string& says) {
+    try {
+      compute_permeability(bad);
+      ADD_FAILURE() << "accepted: " << says;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(says), std::string::npos) << e.what();
+    }
+  };
+  PermeabilityRequest bad = r;
+  bad.tau = 0.5;
+  expect_refused(bad, "--tau");
+  bad = r;
+  bad.axis = 3;
+  expect_refused(bad, "--axis");
+  bad = r;
+  bad.solid.assign(bad.solid.size(), 255);
+  expect_refused(bad, "all solid");
+  bad = r;
+  bad.n = {0, 0, 0};
+  bad.solid.clear();
+  expect_refused(bad, "empty");
+}
+
+TEST(Permeability, TooStrongADriveStopsWithTheMachNumber) {
+  PermeabilityRequest r = duct_request(16);
+  r.force = 1e-2;
+  try {
+    compute_permeability(r);
+    ADD_FAILURE() << "a Mach number far above 0.1 was accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("Mach number"), std::string::npos) << e.what();
+  }
+}
