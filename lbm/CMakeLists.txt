@@ -1,7 +1,7 @@
 # shearperm_lbm: D3Q19 lattice Boltzmann on binary images (knows images, not spheres; core only).
 add_library(shearperm_lbm
   fluid_domain.cpp
-  body_force_flow.cpp
+  flow_solver.cpp
   percolation.cpp
   permeability.cpp
   vti_writer.cpp)

@@ -15,7 +15,9 @@ void validate(const PermeabilityRequest& r) {
   if (voxels <= 0 || static_cast<std::int64_t>(r.solid.size()) != voxels) throw std::invalid_argument("the image is empty");
   if (r.axis < 0 || r.axis > 2) throw std::invalid_argument("--axis must be x, y or z");
   if (!(r.tau > 0.5)) throw std::invalid_argument("--tau must exceed 0.5 (viscosity (tau - 1/2)/3 must be positive)");
-  if (!(r.force > 0)) throw std::invalid_argument("--force must be positive");
+  if (!(r.gradient > 0)) throw std::invalid_argument("--gradient must be positive");
+  if (r.mirror && r.boundary == Boundary::pressure) throw std::invalid_argument("--mirror needs --bc periodic");
+  if (r.boundary == Boundary::pressure && r.n[r.axis] < 2) throw std::invalid_argument("--bc pressure needs at least 2 voxels along --axis");
   if (r.max_steps <= 0 || r.check_every <= 0) throw std::invalid_argument("--max-steps must be positive");
   if (!(r.tolerance > 0)) throw std::invalid_argument("--tol must be positive");
   bool any_pore = false;
@@ -31,6 +33,21 @@ double pore_fraction(const std::vector<std::uint8_t>& solid) {
   std::size_t pores = 0;
   for (std::uint8_t v : solid) pores += v == 0;
   return static_cast<double>(pores) / static_cast<double>(solid.size());
+}
+
+/// |Q_first - Q_last| / mean of the mass fluxes Σ ρu through the first and last layers normal to the
+/// axis (ρu, not u: with a pressure drop the density varies by Δρ along the axis).
+double face_flux_mismatch(const FluidDomain& d, const FlowField& flow, int axis) {
+  const std::vector<double>& u = axis == 0 ? flow.ux : axis == 1 ? flow.uy : flow.uz;
+  double first = 0, last = 0;
+  for (std::size_t node = 0; node < d.nodes(); ++node) {
+    const std::int64_t v = d.voxel_of_node[node];
+    const std::int64_t x[3] = {v % d.n[0], (v / d.n[0]) % d.n[1], v / (d.n[0] * d.n[1])};
+    if (x[axis] == 0) first += flow.rho[node] * u[node];
+    if (x[axis] == d.n[axis] - 1) last += flow.rho[node] * u[node];
+  }
+  const double mean = 0.5 * (first + last);
+  return mean != 0 ? std::abs(first - last) / std::abs(mean) : 0.0;
 }
 
 }  // namespace
@@ -58,48 +75,58 @@ PermeabilityResult compute_permeability(const PermeabilityRequest& r) {
   out.area = static_cast<double>(r.n[a1] * r.n[a2]) * r.dx * r.dx;
 
   // phase 1: only the pore space connected from inlet to outlet carries flow
-  const std::array<bool, 3> periodic{true, true, true};
+  const bool pressure = r.boundary == Boundary::pressure;
+  const std::array<bool, 3> periodic = pressure ? std::array<bool, 3>{false, false, false} : std::array<bool, 3>{true, true, true};
   const PercolatingPores pores = keep_percolating_pores(r.n, r.solid, r.axis, periodic);
   out.percolating_porosity = static_cast<double>(pores.kept) / static_cast<double>(r.solid.size());
   out.percolating = pores.percolating();
   out.n = r.n;
-  out.length = static_cast<double>(r.n[r.axis]) * r.dx;
   if (!out.percolating) {
     out.converged = true;  // k = 0 is exact: no path from inlet to outlet
     out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return out;
   }
 
-  // phase 2: the simulated domain (fully periodic, driven by a body force; optionally mirrored)
+  // phase 2: the simulated domain: open faces along the axis, or fully periodic (optionally mirrored)
   std::vector<std::uint8_t> mask = pores.solid;
   if (r.mirror) {
     mask = mirror_along(r.n, mask, r.axis);
     out.n[r.axis] *= 2;
   }
-  const FluidDomain domain = build_fluid_domain(out.n, mask, periodic);
+  const FluidDomain domain = build_fluid_domain(out.n, mask, periodic, pressure ? r.axis : -1);
+  // the drive acts between the ghost planes (pressure) or over the period
+  out.length = static_cast<double>(out.n[r.axis] + (pressure ? 1 : 0)) * r.dx;
 
   // phase 3: solve
-  BodyForceSettings s;
+  FlowSettings s;
   s.relaxation = relaxation_for(r);
+  s.axis = r.axis;
   s.force = {0, 0, 0};
-  s.force[r.axis] = r.force;
+  if (pressure) {
+    const double drop = r.gradient * static_cast<double>(out.n[r.axis] + 1) / kCs2;  // density drop
+    s.rho_inlet = 1.0 + 0.5 * drop;
+    s.rho_outlet = 1.0 - 0.5 * drop;
+  } else {
+    s.force[r.axis] = r.gradient;
+  }
   s.max_steps = r.max_steps;
   s.check_every = r.check_every;
   s.tolerance = r.tolerance;
   const auto t_solve = std::chrono::steady_clock::now();
-  out.flow = solve_body_force_flow(domain, s);
+  out.flow = solve_flow(domain, s);
   const double solve_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_solve).count();
 
   // phase 4: evaluate (Eq. 13 with the superficial velocity over the whole image; Eq. 14)
   out.converged = out.flow.converged;
   out.steps = out.flow.steps;
   out.relative_change = out.flow.relative_change;
-  out.k_lattice = permeability_lattice(out.flow, s, r.axis);
+  out.k_lattice = permeability_lattice(out.flow, s, domain);
   out.k = out.k_lattice * r.dx * r.dx;
-  out.k_dissipation = permeability_from_dissipation(out.flow, s, r.axis, domain.voxels()) * r.dx * r.dx;
+  out.k_dissipation = permeability_from_dissipation(out.flow, s, domain) * r.dx * r.dx;
   out.max_mach = out.flow.max_speed / std::sqrt(kCs2);
   const double interstitial = out.flow.superficial[r.axis] * static_cast<double>(domain.voxels()) / static_cast<double>(domain.nodes());
   out.reynolds = interstitial * std::sqrt(std::max(out.k_lattice, 0.0)) / s.relaxation.viscosity();
+  out.flux_mismatch = face_flux_mismatch(domain, out.flow, r.axis);
   out.fluid_nodes = static_cast<std::int64_t>(domain.nodes());
   out.mflups = static_cast<double>(domain.nodes()) * static_cast<double>(out.steps) / solve_s / 1e6;
   out.voxel_of_node = domain.voxel_of_node;

@@ -7,12 +7,12 @@
 #include <string>
 #include <vector>
 
-#include "lbm/body_force_flow.hpp"
+#include "lbm/flow_solver.hpp"
 
 namespace shearperm::lbm {
 
 enum class Collision { bgk, trt };
-enum class Boundary { periodic };  // `pressure` follows (issue 3)
+enum class Boundary { pressure, periodic };
 
 struct PermeabilityRequest {
   std::array<std::int64_t, 3> n{0, 0, 0};
@@ -22,9 +22,11 @@ struct PermeabilityRequest {
   Collision collision = Collision::trt;
   double tau = 1.0;
   double magic = 3.0 / 16.0;        // TRT Λ
-  Boundary boundary = Boundary::periodic;
+  // pressure: fixed densities beyond the two faces normal to the axis, no-slip on the four others
+  // (the paper's set-up); periodic: fully periodic, driven by a body force
+  Boundary boundary = Boundary::pressure;
   bool mirror = false;              // periodic only: append the image reflected along the axis
-  double force = 1e-5;              // body force density, lattice units
+  double gradient = 1e-5;           // driving pressure gradient (= body force density), lattice units
   long max_steps = 100000;
   long check_every = 100;
   double tolerance = 1e-6;          // relative change of k between checks
@@ -42,6 +44,7 @@ struct PermeabilityResult {
   double relative_change = 0;
   double max_mach = 0;
   double reynolds = 0;           // interstitial velocity · √k / ν
+  double flux_mismatch = 0;      // |Q_inlet - Q_outlet| / mean mass flux, first and last layers
   double length = 0;             // [m] along the axis, over which the drive acts
   double area = 0;               // [m²] normal to the axis, for the superficial velocity
   std::int64_t fluid_nodes = 0;
@@ -53,8 +56,8 @@ struct PermeabilityResult {
 };
 
 /// Throws std::invalid_argument (naming the option to change) for: an empty image or a size
-/// mismatch, an all-solid image, axis outside 0..2, tau <= 0.5, force <= 0, max_steps <= 0,
-/// tolerance <= 0; std::runtime_error when the run diverges. A non-percolating image returns
+/// mismatch, an all-solid image, axis outside 0..2, tau <= 0.5, gradient <= 0, max_steps <= 0,
+/// tolerance <= 0, mirror with the pressure boundary, an axis of fewer than 2 voxels (pressure); std::runtime_error when the run diverges. A non-percolating image returns
 /// k = 0 with percolating = false, without running.
 PermeabilityResult compute_permeability(const PermeabilityRequest& request);
 

@@ -1,4 +1,4 @@
-// shearperm perm IMG.mhd --axis x|y|z [--collision bgk|trt] [--tau T] [--bc periodic] [--mirror] [--tol E] [--vti F]
+// shearperm perm IMG.mhd --axis x|y|z [--collision bgk|trt] [--tau T] [--bc pressure|periodic] [--mirror] [--tol E] [--vti F]
 #include "common.hpp"
 #include "core/error.hpp"
 #include "lbm/permeability.hpp"
@@ -8,7 +8,7 @@
 namespace shearperm::app {
 namespace {
 struct PermOptions {
-  std::string image, axis = "x", collision = "trt", bc = "periodic", vti, output;
+  std::string image, axis = "x", collision = "trt", bc = "pressure", vti, output;
   lbm::PermeabilityRequest request;
 };
 
@@ -24,9 +24,9 @@ Subcommand add_perm(CLI::App& root, const GlobalOptions&) {
   cmd->add_option("--collision", opt->collision, "bgk (the paper's) or trt (tau-independent k)")->capture_default_str()->check(CLI::IsMember({"bgk", "trt"}));
   cmd->add_option("--tau", r.tau, "relaxation time (viscosity (tau - 1/2)/3)")->capture_default_str();
   cmd->add_option("--magic", r.magic, "TRT magic parameter Λ")->capture_default_str();
-  cmd->add_option("--bc", opt->bc, "periodic: fully periodic, driven by a body force")->capture_default_str()->check(CLI::IsMember({"periodic"}));
+  cmd->add_option("--bc", opt->bc, "pressure: fixed pressure on the two faces normal to the axis, no-slip on the others (the paper's); periodic: body force, fully periodic")->capture_default_str()->check(CLI::IsMember({"pressure", "periodic"}));
   cmd->add_flag("--mirror", r.mirror, "with --bc periodic: append the image mirrored along the axis");
-  cmd->add_option("--force", r.force, "body force density, lattice units")->capture_default_str();
+  cmd->add_option("--gradient", r.gradient, "driving pressure gradient (= body force density), lattice units")->capture_default_str();
   cmd->add_option("--tol", r.tolerance, "converged when k changes by less than this between checks")->capture_default_str();
   cmd->add_option("--check-every", r.check_every, "steps between convergence checks")->capture_default_str();
   cmd->add_option("--max-steps", r.max_steps, "step limit")->capture_default_str();
@@ -40,6 +40,7 @@ Subcommand add_perm(CLI::App& root, const GlobalOptions&) {
     r.dx = image.grid.dx;
     r.axis = axis_index(opt->axis);
     r.collision = opt->collision == "bgk" ? lbm::Collision::bgk : lbm::Collision::trt;
+    r.boundary = opt->bc == "pressure" ? lbm::Boundary::pressure : lbm::Boundary::periodic;
     lbm::PermeabilityResult res;
     try {
       res = lbm::compute_permeability(r);
@@ -49,7 +50,7 @@ Subcommand add_perm(CLI::App& root, const GlobalOptions&) {
     if (!opt->vti.empty() && res.percolating) {
       const double nu = r.collision == lbm::Collision::bgk ? lbm::bgk(r.tau).viscosity() : lbm::trt(r.tau, r.magic).viscosity();
       lbm::write_velocity_vti(opt->vti, res.n, r.dx, image.grid.origin, res.voxel_of_node, res.flow.ux, res.flow.uy, res.flow.uz,
-                              nu / r.force * r.dx * r.dx);
+                              nu / r.gradient * r.dx * r.dx);
     }
     emit_json({{"k", res.k},
                {"k_darcy", res.k / lbm::kDarcy},
@@ -63,6 +64,7 @@ Subcommand add_perm(CLI::App& root, const GlobalOptions&) {
                {"percolating_porosity", res.percolating_porosity},
                {"max_mach", res.max_mach},
                {"reynolds", res.reynolds},
+               {"flux_mismatch", res.flux_mismatch},
                {"length", res.length},
                {"area", res.area},
                {"axis", opt->axis},

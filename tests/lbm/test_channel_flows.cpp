@@ -5,7 +5,7 @@
 
 #include <gtest/gtest.h>
 
-#include "lbm/body_force_flow.hpp"
+#include "lbm/flow_solver.hpp"
 #include "lbm/d3q19.hpp"
 
 using namespace shearperm::lbm;
@@ -27,15 +27,15 @@ FluidDomain square_duct(int L) {
 }
 
 double channel_k(const FluidDomain& d, const Relaxation& r) {
-  BodyForceSettings s;
+  FlowSettings s;
   s.relaxation = r;
   s.force = {1e-6, 0, 0};
   s.tolerance = 1e-11;
   s.max_steps = 400000;
-  const FlowField flow = solve_body_force_flow(d, s);
+  const FlowField flow = solve_flow(d, s);
   EXPECT_TRUE(flow.converged);
   // superficial velocity over the image, converted to the mean over the fluid cross-section
-  return permeability_lattice(flow, s, 0) * static_cast<double>(d.voxels()) / static_cast<double>(d.nodes());
+  return permeability_lattice(flow, s, d) * static_cast<double>(d.voxels()) / static_cast<double>(d.nodes());
 }
 
 }  // namespace

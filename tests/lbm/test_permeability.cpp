@@ -24,6 +24,7 @@ PermeabilityRequest duct_request(int L, int length = 2) {
     for (std::int64_t j = 1; j <= L; ++j)
       for (std::int64_t i = 0; i < length; ++i) r.solid[at(r.n, i, j, k)] = 0;
   r.dx = 1e-5;
+  r.boundary = Boundary::periodic;
   r.tolerance = 1e-10;
   r.max_steps = 200000;
   return r;
@@ -136,11 +137,40 @@ TEST(Permeability, BadRequestsAreRefused) {
 
 TEST(Permeability, TooStrongADriveStopsWithTheMachNumber) {
   PermeabilityRequest r = duct_request(16);
-  r.force = 1e-2;
+  r.gradient = 1e-2;
   try {
     compute_permeability(r);
     ADD_FAILURE() << "a Mach number far above 0.1 was accepted";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("Mach number"), std::string::npos) << e.what();
   }
+}
+
+// The paper's set-up: pressure on the two faces, no-slip around. A duct is fully developed at any
+// length, so the pressure-driven k equals the body-force k, and mass is conserved face to face.
+TEST(PressureBoundary, DuctAgreesWithBodyForceAndSeriesSolution) {
+  const int L = 12;
+  PermeabilityRequest periodic = duct_request(L, 2);
+  const double k_periodic = compute_permeability(periodic).k;
+  for (int length : {4, 16}) {
+    PermeabilityRequest r = duct_request(L, length);
+    r.boundary = Boundary::pressure;
+    const PermeabilityResult res = compute_permeability(r);
+    ASSERT_TRUE(res.converged);
+    std::printf("[ pressure ] duct L = %d, length %2d: k / k_body_force - 1 = %+.2e, flux mismatch %.1e, steps %ld\n", L, length,
+                res.k / k_periodic - 1, res.flux_mismatch, res.steps);
+    EXPECT_NEAR(res.k, k_periodic, 1e-3 * k_periodic);
+    EXPECT_LT(res.flux_mismatch, 1e-4);
+    EXPECT_DOUBLE_EQ(res.length, (length + 1) * r.dx);
+  }
+}
+
+TEST(PressureBoundary, RefusesMirrorAndNeedsTwoLayers) {
+  PermeabilityRequest r = duct_request(4, 1);
+  r.boundary = Boundary::pressure;
+  EXPECT_THROW(compute_permeability(r), std::invalid_argument);
+  r = duct_request(4, 4);
+  r.boundary = Boundary::pressure;
+  r.mirror = true;
+  EXPECT_THROW(compute_permeability(r), std::invalid_argument);
 }

@@ -1,4 +1,4 @@
-#include "lbm/body_force_flow.hpp"
+#include "lbm/flow_solver.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -17,13 +17,18 @@ constexpr std::size_t kBlock = 128;  // nodes per block of the update
 /// bounce-back). One branch-free gather per population in the update.
 std::vector<std::uint32_t> pull_table(const FluidDomain& d) {
   const std::size_t N = d.nodes();
-  if (kQ * N > std::size_t{UINT32_MAX}) throw std::runtime_error("too many fluid nodes for 32-bit population indices");
+  if (kQ * N + d.open_links.size() > std::size_t{UINT32_MAX}) throw std::runtime_error("too many fluid nodes for 32-bit population indices");
   std::vector<std::uint32_t> pull(kQ * N);
   for (int q = 0; q < kQ; ++q)
     for (std::size_t n = 0; n < N; ++n) {
       const std::int32_t up = d.upstream[q * N + n];
       pull[q * N + n] = static_cast<std::uint32_t>(up >= 0 ? q * N + static_cast<std::size_t>(up) : static_cast<std::size_t>(opposite(q)) * N + n);
     }
+  // open links pull from the ghost slots stored after the kQ·N populations
+  for (std::size_t g = 0; g < d.open_links.size(); ++g) {
+    const OpenLink& l = d.open_links[g];
+    pull[l.q * N + static_cast<std::size_t>(l.node)] = static_cast<std::uint32_t>(kQ * N + g);
+  }
   return pull;
 }
 
@@ -94,33 +99,72 @@ void collide_block(double (&buf)[kQ][kBlock], std::size_t count, const Relaxatio
   }
 }
 
+double equilibrium(int q, double rho, double u0, double u1, double u2) {
+  const double cu = kC[q][0] * u0 + kC[q][1] * u1 + kC[q][2] * u2;
+  return kW[q] * rho * (1.0 + 3.0 * cu + 4.5 * cu * cu - 1.5 * (u0 * u0 + u1 * u1 + u2 * u2));
+}
+
+/// Ghost populations of the open faces from the current (post-collision) populations.
+void fill_ghosts(const FluidDomain& d, const FlowSettings& s, std::vector<double>& f) {
+  const std::size_t N = d.nodes();
+  const auto links = static_cast<std::int64_t>(d.open_links.size());
+#pragma omp parallel for schedule(static)
+  for (std::int64_t g = 0; g < links; ++g) {
+    const OpenLink& l = d.open_links[static_cast<std::size_t>(g)];
+    const auto ref = static_cast<std::size_t>(l.reference);
+    double rho = 0, j0 = 0, j1 = 0, j2 = 0;
+    for (int q = 0; q < kQ; ++q) {
+      const double v = f[q * N + ref];
+      rho += v, j0 += v * kC[q][0], j1 += v * kC[q][1], j2 += v * kC[q][2];
+    }
+    const double u0 = j0 / rho, u1 = j1 / rho, u2 = j2 / rho;
+    const double rho_set = l.side == 0 ? s.rho_inlet : s.rho_outlet;
+    f[kQ * N + static_cast<std::size_t>(g)] =
+        equilibrium(l.q, rho_set, u0, u1, u2) + f[l.q * N + ref] - equilibrium(l.q, rho, u0, u1, u2);
+  }
+}
+
+/// Rest state; with open faces, the density falls linearly from the inlet ghost plane to the outlet one.
+void initialize(const FluidDomain& d, const FlowSettings& s, std::vector<double>& f) {
+  const std::size_t N = d.nodes();
+  for (std::size_t n = 0; n < N; ++n) {
+    double rho = 1.0;
+    if (d.open_axis >= 0) {
+      const std::int64_t v = d.voxel_of_node[n];
+      const std::int64_t x[3] = {v % d.n[0], (v / d.n[0]) % d.n[1], v / (d.n[0] * d.n[1])};
+      const double t = static_cast<double>(x[d.open_axis] + 1) / static_cast<double>(d.n[d.open_axis] + 1);
+      rho = s.rho_inlet + (s.rho_outlet - s.rho_inlet) * t;
+    }
+    for (int q = 0; q < kQ; ++q) f[q * N + n] = kW[q] * rho;
+  }
+}
+
 }  // namespace
 
 void check_stability(double max_speed, double rho_min, double rho_max, long step) {
   const std::string at = " at step " + std::to_string(step);
   if (!std::isfinite(max_speed) || !std::isfinite(rho_min) || !std::isfinite(rho_max))
-    throw std::runtime_error("LBM diverged (non-finite value" + at + "); lower the driving force or raise tau");
+    throw std::runtime_error("LBM diverged (non-finite value" + at + "); lower --gradient or raise --tau");
   if (max_speed / std::sqrt(kCs2) > kMaxMach)
     throw std::runtime_error("Mach number " + std::to_string(max_speed / std::sqrt(kCs2)) + " above " + std::to_string(kMaxMach) + at +
-                             ": the flow is no longer incompressible; lower the driving force (or the pressure drop)");
+                             ": the flow is no longer incompressible; lower --gradient");
   if (rho_min < 0.5 || rho_max > 2.0)
-    throw std::runtime_error("density left [0.5, 2]" + at + ": lower the pressure drop or the driving force");
+    throw std::runtime_error("density left [0.5, 2]" + at + ": lower --gradient");
 }
 
-FlowField solve_body_force_flow(const FluidDomain& d, const BodyForceSettings& s) {
+FlowField solve_flow(const FluidDomain& d, const FlowSettings& s) {
   const std::size_t N = d.nodes();
   const std::vector<std::uint32_t> pull = pull_table(d);
-  std::vector<double> a(kQ * N), b(kQ * N);
-  for (int q = 0; q < kQ; ++q)
-    for (std::size_t n = 0; n < N; ++n) a[q * N + n] = kW[q];  // rest at ρ = 1
+  const std::size_t slots = kQ * N + d.open_links.size();
+  std::vector<double> a(slots), b(slots);
+  initialize(d, s, a);
   FlowField out;
   out.rho.assign(N, 1.0), out.ux.assign(N, 0.0), out.uy.assign(N, 0.0), out.uz.assign(N, 0.0);
   double previous = 0;
-  const int axis = std::abs(s.force[0]) >= std::abs(s.force[1]) && std::abs(s.force[0]) >= std::abs(s.force[2]) ? 0
-                   : std::abs(s.force[1]) >= std::abs(s.force[2])                                             ? 1
-                                                                                                                : 2;
+  const bool open = !d.open_links.empty();
   for (out.steps = 1; out.steps <= s.max_steps; ++out.steps) {
     const bool record = out.steps % s.check_every == 0;
+    if (open) fill_ghosts(d, s, a);
     // Blocks of nodes: gather one direction at a time into a small buffer, collide from it, write one
     // direction at a time. Two memory streams per phase instead of 57 at once, which the hardware
     // prefetchers cannot follow (measured: ~2x on this machine).
@@ -150,7 +194,7 @@ FlowField solve_body_force_flow(const FluidDomain& d, const BodyForceSettings& s
     check_stability(vmax, rho_min, rho_max, out.steps);
     for (int c = 0; c < 3; ++c) out.superficial[c] = sum[c] / static_cast<double>(d.voxels());
     out.max_speed = vmax;
-    const double now = out.superficial[axis];
+    const double now = out.superficial[s.axis];
     out.relative_change = std::abs(now - previous) / std::max(std::abs(now), 1e-300);
     previous = now;
     if (out.relative_change < s.tolerance) {
@@ -160,6 +204,7 @@ FlowField solve_body_force_flow(const FluidDomain& d, const BodyForceSettings& s
   }
   out.steps = std::min(out.steps, s.max_steps);
   // dissipation from the populations the next step would collide (fixed node order: deterministic)
+  if (open) fill_ghosts(d, s, a);
   for (std::size_t n = 0; n < N; ++n) {
     double f[kQ];
     for (int q = 0; q < kQ; ++q) f[q] = a[pull[q * N + n]];
@@ -168,13 +213,19 @@ FlowField solve_body_force_flow(const FluidDomain& d, const BodyForceSettings& s
   return out;
 }
 
-double permeability_from_dissipation(const FlowField& flow, const BodyForceSettings& s, int axis, std::size_t voxels) {
-  const double nu = s.relaxation.viscosity();
-  return nu * nu * flow.dissipation / (s.force[axis] * s.force[axis] * static_cast<double>(voxels));
+double driving_gradient(const FlowSettings& s, const FluidDomain& d) {
+  double g = s.force[s.axis];
+  if (d.open_axis == s.axis) g += kCs2 * (s.rho_inlet - s.rho_outlet) / static_cast<double>(d.n[s.axis] + 1);
+  return g;
 }
 
-double permeability_lattice(const FlowField& flow, const BodyForceSettings& s, int axis) {
-  return s.relaxation.viscosity() * flow.superficial[axis] / s.force[axis];
+double permeability_from_dissipation(const FlowField& flow, const FlowSettings& s, const FluidDomain& d) {
+  const double nu = s.relaxation.viscosity(), g = driving_gradient(s, d);
+  return nu * nu * flow.dissipation / (g * g * static_cast<double>(d.voxels()));
+}
+
+double permeability_lattice(const FlowField& flow, const FlowSettings& s, const FluidDomain& d) {
+  return s.relaxation.viscosity() * flow.superficial[s.axis] / driving_gradient(s, d);
 }
 
 }  // namespace shearperm::lbm

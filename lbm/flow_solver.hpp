@@ -1,5 +1,10 @@
 #pragma once
-// Steady flow driven by a uniform body force on a FluidDomain (the `--bc periodic` set-up): fused
+// Steady flow on a FluidDomain, driven by a uniform body force (`--bc periodic`) or by fixed
+// densities beyond the two open faces (`--bc pressure`, the paper's set-up). The open faces use the
+// non-equilibrium extrapolation of Guo, Zheng & Shi (2002, Chin. Phys. 11:366): a ghost node one
+// layer outside each face carries f_q = f_q^eq(ρ_set, u_ref) + (f_q - f_q^eq)(ref), ref being the
+// face node at the ghost's lateral position; the imposed pressures p = c_s² ρ act at the ghost
+// planes, n[axis] + 1 lattice spacings apart. Fused
 // pull-streaming and collision on two lattices, structure of arrays, OpenMP over blocks of nodes,
 // one branch-free gather per population (half-way bounce-back folded into the pull table), the
 // collision vectorized over each block; Guo et al. (2002) forcing split into its symmetric
@@ -13,9 +18,11 @@
 
 namespace shearperm::lbm {
 
-struct BodyForceSettings {
+struct FlowSettings {
   Relaxation relaxation = trt(1.0);
+  int axis = 0;                              // flow axis (convergence is judged on its velocity)
   std::array<double, 3> force{1e-6, 0, 0};  // body force density, lattice units
+  double rho_inlet = 1.0, rho_outlet = 1.0;  // ghost densities on the open faces (domain.open_axis)
   long max_steps = 200000;
   long check_every = 200;
   double tolerance = 1e-9;  // relative change of the mean velocity between checks
@@ -42,14 +49,18 @@ inline constexpr double kMaxMach = 0.1;
 void check_stability(double max_speed, double rho_min, double rho_max, long step);
 
 /// Runs to steady state. Throws std::runtime_error on divergence (see check_stability).
-FlowField solve_body_force_flow(const FluidDomain& domain, const BodyForceSettings& settings);
+FlowField solve_flow(const FluidDomain& domain, const FlowSettings& settings);
+
+/// The driving pressure gradient along settings.axis, lattice units: the body force plus, with open
+/// faces, c_s² (ρ_in - ρ_out) over the n + 1 spacings between the ghost planes.
+double driving_gradient(const FlowSettings& settings, const FluidDomain& domain);
 
 /// Permeability from the dissipation: by the power balance of steady Stokes flow,
-/// ν Σ 2ε:ε = F · Σ u, so ν² D / (F² V) equals k; the difference from `permeability_lattice`
+/// ν Σ 2ε:ε = G · Σ u, so ν² D / (G² V) equals k; the difference from `permeability_lattice`
 /// measures the discretization.
-double permeability_from_dissipation(const FlowField& flow, const BodyForceSettings& settings, int axis, std::size_t voxels);
+double permeability_from_dissipation(const FlowField& flow, const FlowSettings& settings, const FluidDomain& domain);
 
-/// Permeability in lattice units² along the force: k = ν ρ0 <u>_superficial / F (Darcy, ρ0 = 1).
-double permeability_lattice(const FlowField& flow, const BodyForceSettings& settings, int axis);
+/// Permeability in lattice units² along the axis: k = ν ρ0 <u>_superficial / G (Darcy, Eq. 13, ρ0 = 1).
+double permeability_lattice(const FlowField& flow, const FlowSettings& settings, const FluidDomain& domain);
 
 }  // namespace shearperm::lbm

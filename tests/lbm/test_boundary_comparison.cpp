@@ -1,0 +1,46 @@
+// `--bc pressure` (the paper's: pressure on the two faces, no-slip on the four others) against
+// `--bc periodic` with and without `--mirror`, on the same DEM-like image. The three answer
+// different questions, and the test records by how much they differ (docs: README, "Permeability").
+#include <cmath>
+#include <cstdio>
+
+#include <gtest/gtest.h>
+
+#include "lbm/permeability.hpp"
+#include "voxel/generators.hpp"
+#include "voxel/voxelize.hpp"
+
+using namespace shearperm;
+
+TEST(BoundaryComparison, PressureAgainstPeriodicAndMirroredOnDemLikeCell) {
+  const voxel::Box cell{{0, 0, 0}, {2e-3, 2e-3, 2e-3}};
+  voxel::DenseRandomSpec spec;
+  spec.cell = cell;
+  spec.seed = 2;
+  spec.d50 = 0.5e-3;  // 4 grains across, 10 voxels per grain at 0.05 mm: a small but DEM-like cell
+  voxel::VoxelizeSpec vs;
+  vs.box = cell;
+  vs.dx = 5e-5;
+  vs.method = voxel::VoxelMethod::raster;
+  vs.periodic = {true, true, true};
+  vs.cell = cell;
+  const voxel::Image image = voxel::voxelize(voxel::dense_random_packing(spec).spheres, vs);
+
+  lbm::PermeabilityRequest r;
+  r.n = image.grid.n;
+  r.solid = image.data;
+  r.dx = image.grid.dx;
+  r.tolerance = 1e-7;
+  const double k_pressure = lbm::compute_permeability(r).k;
+  r.boundary = lbm::Boundary::periodic;
+  const double k_periodic = lbm::compute_permeability(r).k;
+  r.mirror = true;
+  const double k_mirror = lbm::compute_permeability(r).k;
+  std::printf("[ bc ] k pressure %.4e, periodic %.4e (x%.3f), periodic mirrored %.4e (x%.3f) m²\n", k_pressure, k_periodic,
+              k_periodic / k_pressure, k_mirror, k_mirror / k_pressure);
+  // no-slip side walls cost the pressure set-up about one pore width of wall friction around the
+  // perimeter; the periodic image is continuous across every face. Same order, not the same number.
+  EXPECT_GT(k_pressure, 0.0);
+  EXPECT_LT(std::abs(std::log(k_periodic / k_pressure)), std::log(1.5));
+  EXPECT_LT(std::abs(std::log(k_mirror / k_pressure)), std::log(1.5));
+}
