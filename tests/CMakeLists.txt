@@ -10,9 +10,11 @@ target_link_libraries(test_voxel PRIVATE shearperm_voxel GTest::gtest_main)
 target_compile_definitions(test_voxel PRIVATE SHEARPERM_TEST_TMP="${CMAKE_BINARY_DIR}/test-tmp")
 gtest_discover_tests(test_voxel PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
-add_executable(test_lbm lbm/test_channel_flows.cpp lbm/test_permeability.cpp lbm/test_boundary_comparison.cpp)
+add_executable(test_lbm lbm/test_channel_flows.cpp lbm/test_permeability.cpp lbm/test_boundary_comparison.cpp
+  lbm/test_sphere_array.cpp)
 target_link_libraries(test_lbm PRIVATE shearperm_lbm shearperm_voxel GTest::gtest_main)
-gtest_discover_tests(test_lbm PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(test_lbm TEST_FILTER -*Slow* PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(test_lbm TEST_FILTER *Slow* TEST_SUFFIX .slow PROPERTIES LABELS slow TIMEOUT 3600 DISCOVERY_TIMEOUT 60)
 
 # command line: bad input gets one line, a non-zero exit and no output file
 add_test(NAME cli.bad_input

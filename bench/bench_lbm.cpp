@@ -1,0 +1,81 @@
+// LBM throughput against the machine's memory bandwidth, one run: a STREAM triad (McCalpin) and
+// the D3Q19 update on given images, each with the thread count of OMP_NUM_THREADS.
+// Usage: bench_lbm --case=NAME,IMG.mhd[,AXIS] [...] [Google Benchmark flags]
+// Roofline: the update streams, per fluid node, 19 populations in and 19 out (8 B each, plus 8 B
+// of write-allocate per written value without streaming stores) and 19 pull indices (4 B):
+// 19·(8 + 8 + 8 + 4) = 532 B; MFLUPS_max = bandwidth / 532 B.
+#include <omp.h>
+
+#include <string>
+#include <vector>
+
+#include <benchmark/benchmark.h>
+
+#include "lbm/fluid_domain.hpp"
+#include "lbm/flow_solver.hpp"
+#include "lbm/percolation.hpp"
+#include "voxel/metaimage_io.hpp"
+
+using namespace shearperm;
+
+namespace {
+
+constexpr double kBytesPerUpdate = 19.0 * (8 + 8 + 8 + 4);
+
+void stream_triad(benchmark::State& state) {
+  const std::size_t n = std::size_t{1} << 24;  // 3 arrays of 128 MiB: far beyond the caches
+  std::vector<double> a(n, 0.0), b(n, 1.0), c(n, 2.0);
+  for (auto _ : state) {
+    const double s = 3.0;
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) a[i] = b[i] + s * c[i];
+    benchmark::ClobberMemory();
+  }
+  // STREAM counts 3 x 8 B per element (no write-allocate), as its published figures do
+  state.counters["GB_per_s"] = benchmark::Counter(24.0 * static_cast<double>(n) * 1e-9, benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["threads"] = omp_get_max_threads();
+}
+
+void register_case(const std::string& name, const std::string& path, int axis) {
+  const voxel::Image image = voxel::read_metaimage(path);
+  const auto pores = lbm::keep_percolating_pores(image.grid.n, image.data, axis, {true, true, true});
+  auto domain = std::make_shared<lbm::FluidDomain>(lbm::build_fluid_domain(image.grid.n, pores.solid, {true, true, true}));
+  benchmark::RegisterBenchmark(("lbm/trt_double/" + name).c_str(), [domain, axis](benchmark::State& state) {
+    lbm::FlowSettings s;
+    s.axis = axis;
+    s.force = {0, 0, 0};
+    s.force[axis] = 1e-5;
+    s.max_steps = 100;
+    s.check_every = 100;
+    s.tolerance = 0;  // never converged: exactly max_steps steps
+    for (auto _ : state) benchmark::DoNotOptimize(lbm::solve_flow(*domain, s).superficial[axis]);
+    const double updates = static_cast<double>(domain->nodes()) * static_cast<double>(s.max_steps);
+    state.counters["MFLUPS"] = benchmark::Counter(updates * 1e-6, benchmark::Counter::kIsIterationInvariantRate);
+    state.counters["fluid_nodes"] = static_cast<double>(domain->nodes());
+    state.counters["threads"] = omp_get_max_threads();
+  })->Unit(benchmark::kMillisecond)->UseRealTime();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<char*> rest{argv[0]};
+  benchmark::RegisterBenchmark("stream_triad", stream_triad)->Unit(benchmark::kMillisecond)->UseRealTime();
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg.rfind("--case=", 0) != 0) {
+      rest.push_back(argv[i]);
+      continue;
+    }
+    const std::string body = arg.substr(7);
+    const auto c1 = body.find(','), c2 = body.find(',', c1 + 1);
+    const std::string axis = c2 == std::string::npos ? "x" : body.substr(c2 + 1);
+    register_case(body.substr(0, c1), body.substr(c1 + 1, c2 == std::string::npos ? std::string::npos : c2 - c1 - 1),
+                  axis == "y" ? 1 : axis == "z" ? 2 : 0);
+  }
+  int n = static_cast<int>(rest.size());
+  benchmark::Initialize(&n, rest.data());
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# LBM benchmark (issue 3), side by side in one run: STREAM triad and the D3Q19 TRT update (double)
+# on an 80³ DEM-like cell and a 240 x 240 x 80 block at 0.05 mm, with 1 and 2 threads, medians of 5.
+# Prints MFLUPS and the fraction of the bandwidth roofline. Inputs are made by the voxel benchmark's
+# generator (same seeds); raw JSON in bench-out/.
+set -euo pipefail
+build=${1:-build}
+out=bench-out
+mkdir -p "$out"
+bin="$build/bin/shearperm"
+[[ -f "$out/cell.mhd" ]] || { "$bin" sample-packing --cell 0,0,0,4e-3,4e-3,4e-3 --porosity 0.36 --seed 4 -o "$out/cell.csv" >/dev/null;
+  "$bin" voxelize "$out/cell.csv" --voxel 5e-5 --method raster -o "$out/cell.mhd" >/dev/null; }
+[[ -f "$out/block.mhd" ]] || { "$bin" sample-packing --cell 0,0,0,12e-3,12e-3,4e-3 --porosity 0.36 --seed 4 -o "$out/block.csv" >/dev/null;
+  "$bin" voxelize "$out/block.csv" --voxel 5e-5 --method raster -o "$out/block.mhd" >/dev/null; }
+for t in 1 2; do
+  OMP_NUM_THREADS=$t "$build/bin/bench_lbm" --case=cell,"$out/cell.mhd" --case=block,"$out/block.mhd" \
+    --benchmark_repetitions=5 --benchmark_report_aggregates_only=true \
+    --benchmark_out="$out/lbm_t$t.json" --benchmark_out_format=json >&2
+done
+/usr/bin/python3 - "$out" <<'PY'
+import json, sys
+out = sys.argv[1]
+bytes_per_update = 19 * (8 + 8 + 8 + 4)
+print("| threads | STREAM triad GB/s | image | fluid nodes | MFLUPS (TRT, double) | roofline MFLUPS | fraction |")
+print("|---|---|---|---|---|---|---|")
+for t in (1, 2):
+    rows = {b["run_name"].replace("/real_time", ""): b for b in json.load(open(f"{out}/lbm_t{t}.json"))["benchmarks"]
+            if b.get("aggregate_name") == "median"}
+    bw = rows["stream_triad"]["GB_per_s"]
+    for case in ("cell", "block"):
+        r = rows[f"lbm/trt_double/{case}"]
+        roof = bw * 1e9 / bytes_per_update / 1e6
+        print(f"| {t} | {bw:.1f} | {case} | {r['fluid_nodes']:.0f} | {r['MFLUPS']:.1f} | {roof:.1f} | {r['MFLUPS'] / roof:.0%} |")
+print(f"\nRoofline: {bytes_per_update} B per fluid-node update (19 populations read, written with write-allocate,"
+      " and 19 4-byte pull indices); medians of 5.")
+PY
