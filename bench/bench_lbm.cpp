@@ -1,9 +1,9 @@
 // LBM throughput against the machine's memory bandwidth, one run: a STREAM triad (McCalpin) and
 // the D3Q19 update on given images, each with the thread count of OMP_NUM_THREADS.
 // Usage: bench_lbm --case=NAME,IMG.mhd[,AXIS] [...] [Google Benchmark flags]
-// Roofline: the update streams, per fluid node, 19 populations in and 19 out (8 B each, plus 8 B
-// of write-allocate per written value without streaming stores) and 19 pull indices (4 B):
-// 19·(8 + 8 + 8 + 4) = 532 B; MFLUPS_max = bandwidth / 532 B.
+// Roofline: the update streams, per fluid node, 19 populations in and 19 out (8 B each in double,
+// 4 B in float, plus as much again of write-allocate per written value without streaming stores)
+// and 19 pull indices (4 B): 19·(3·8 + 4) = 532 B in double, 19·(3·4 + 4) = 304 B in float.
 #include <omp.h>
 
 #include <string>
@@ -19,8 +19,6 @@
 using namespace shearperm;
 
 namespace {
-
-constexpr double kBytesPerUpdate = 19.0 * (8 + 8 + 8 + 4);
 
 void stream_triad(benchmark::State& state) {
   const std::size_t n = std::size_t{1} << 24;  // 3 arrays of 128 MiB: far beyond the caches
@@ -40,8 +38,10 @@ void register_case(const std::string& name, const std::string& path, int axis) {
   const voxel::Image image = voxel::read_metaimage(path);
   const auto pores = lbm::keep_percolating_pores(image.grid.n, image.data, axis, {true, true, true});
   auto domain = std::make_shared<lbm::FluidDomain>(lbm::build_fluid_domain(image.grid.n, pores.solid, {true, true, true}));
-  benchmark::RegisterBenchmark(("lbm/trt_double/" + name).c_str(), [domain, axis](benchmark::State& state) {
+  for (const bool single : {false, true})
+  benchmark::RegisterBenchmark(("lbm/trt_" + std::string(single ? "float/" : "double/") + name).c_str(), [domain, axis, single](benchmark::State& state) {
     lbm::FlowSettings s;
+    s.precision = single ? lbm::Precision::single : lbm::Precision::double_;
     s.axis = axis;
     s.force = {0, 0, 0};
     s.force[axis] = 1e-5;

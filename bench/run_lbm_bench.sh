@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# LBM benchmark (issue 3), side by side in one run: STREAM triad and the D3Q19 TRT update (double)
+# LBM benchmark (issue 3), side by side in one run: STREAM triad and the D3Q19 TRT update (double, float)
 # on an 80³ DEM-like cell and a 240 x 240 x 80 block at 0.05 mm, with 1 and 2 threads, medians of 5.
 # Prints MFLUPS and the fraction of the bandwidth roofline. Inputs are made by the voxel benchmark's
 # generator (same seeds); raw JSON in bench-out/.
@@ -20,17 +20,18 @@ done
 /usr/bin/python3 - "$out" <<'PY'
 import json, sys
 out = sys.argv[1]
-bytes_per_update = 19 * (8 + 8 + 8 + 4)
-print("| threads | STREAM triad GB/s | image | fluid nodes | MFLUPS (TRT, double) | roofline MFLUPS | fraction |")
-print("|---|---|---|---|---|---|---|")
+bytes_per_update = {"double": 19 * (3 * 8 + 4), "float": 19 * (3 * 4 + 4)}
+print("| threads | STREAM triad GB/s | image | fluid nodes | precision | MFLUPS (TRT) | roofline MFLUPS | fraction |")
+print("|---|---|---|---|---|---|---|---|")
 for t in (1, 2):
     rows = {b["run_name"].replace("/real_time", ""): b for b in json.load(open(f"{out}/lbm_t{t}.json"))["benchmarks"]
             if b.get("aggregate_name") == "median"}
     bw = rows["stream_triad"]["GB_per_s"]
     for case in ("cell", "block"):
-        r = rows[f"lbm/trt_double/{case}"]
-        roof = bw * 1e9 / bytes_per_update / 1e6
-        print(f"| {t} | {bw:.1f} | {case} | {r['fluid_nodes']:.0f} | {r['MFLUPS']:.1f} | {roof:.1f} | {r['MFLUPS'] / roof:.0%} |")
-print(f"\nRoofline: {bytes_per_update} B per fluid-node update (19 populations read, written with write-allocate,"
-      " and 19 4-byte pull indices); medians of 5.")
+        for prec in ("double", "float"):
+            r = rows[f"lbm/trt_{prec}/{case}"]
+            roof = bw * 1e9 / bytes_per_update[prec] / 1e6
+            print(f"| {t} | {bw:.1f} | {case} | {r['fluid_nodes']:.0f} | {prec} | {r['MFLUPS']:.1f} | {roof:.1f} | {r['MFLUPS'] / roof:.0%} |")
+print("\nRoofline: bytes per fluid-node update = 19 populations read + written with write-allocate + 19 4-byte"
+      " pull indices (532 B double, 304 B float); medians of 5.")
 PY

@@ -104,8 +104,10 @@ double equilibrium(int q, double rho, double u0, double u1, double u2) {
   return kW[q] * rho * (1.0 + 3.0 * cu + 4.5 * cu * cu - 1.5 * (u0 * u0 + u1 * u1 + u2 * u2));
 }
 
-/// Ghost populations of the open faces from the current (post-collision) populations.
-void fill_ghosts(const FluidDomain& d, const FlowSettings& s, std::vector<double>& f) {
+/// Ghost populations of the open faces from the current (post-collision) populations. Storage holds
+/// deviations from the rest state, h_q = f_q - w_q (see solve_flow).
+template <class T>
+void fill_ghosts(const FluidDomain& d, const FlowSettings& s, std::vector<T>& h) {
   const std::size_t N = d.nodes();
   const auto links = static_cast<std::int64_t>(d.open_links.size());
 #pragma omp parallel for schedule(static)
@@ -114,18 +116,20 @@ void fill_ghosts(const FluidDomain& d, const FlowSettings& s, std::vector<double
     const auto ref = static_cast<std::size_t>(l.reference);
     double rho = 0, j0 = 0, j1 = 0, j2 = 0;
     for (int q = 0; q < kQ; ++q) {
-      const double v = f[q * N + ref];
+      const double v = static_cast<double>(h[q * N + ref]) + kW[q];
       rho += v, j0 += v * kC[q][0], j1 += v * kC[q][1], j2 += v * kC[q][2];
     }
     const double u0 = j0 / rho, u1 = j1 / rho, u2 = j2 / rho;
     const double rho_set = l.side == 0 ? s.rho_inlet : s.rho_outlet;
-    f[kQ * N + static_cast<std::size_t>(g)] =
-        equilibrium(l.q, rho_set, u0, u1, u2) + f[l.q * N + ref] - equilibrium(l.q, rho, u0, u1, u2);
+    const double f_ref = static_cast<double>(h[l.q * N + ref]) + kW[l.q];
+    h[kQ * N + static_cast<std::size_t>(g)] =
+        static_cast<T>(equilibrium(l.q, rho_set, u0, u1, u2) + f_ref - equilibrium(l.q, rho, u0, u1, u2) - kW[l.q]);
   }
 }
 
 /// Rest state; with open faces, the density falls linearly from the inlet ghost plane to the outlet one.
-void initialize(const FluidDomain& d, const FlowSettings& s, std::vector<double>& f) {
+template <class T>
+void initialize(const FluidDomain& d, const FlowSettings& s, std::vector<T>& h) {
   const std::size_t N = d.nodes();
   for (std::size_t n = 0; n < N; ++n) {
     double rho = 1.0;
@@ -135,7 +139,7 @@ void initialize(const FluidDomain& d, const FlowSettings& s, std::vector<double>
       const double t = static_cast<double>(x[d.open_axis] + 1) / static_cast<double>(d.n[d.open_axis] + 1);
       rho = s.rho_inlet + (s.rho_outlet - s.rho_inlet) * t;
     }
-    for (int q = 0; q < kQ; ++q) f[q * N + n] = kW[q] * rho;
+    for (int q = 0; q < kQ; ++q) h[q * N + n] = static_cast<T>(kW[q] * (rho - 1.0));
   }
 }
 
@@ -152,11 +156,17 @@ void check_stability(double max_speed, double rho_min, double rho_max, long step
     throw std::runtime_error("density left [0.5, 2]" + at + ": lower --gradient");
 }
 
-FlowField solve_flow(const FluidDomain& d, const FlowSettings& s) {
+namespace {
+
+// Populations are stored as deviations from the rest state, h_q = f_q - w_q: for T = float that
+// keeps the small velocity-carrying part in the mantissa instead of the O(w_q) offset (the collision
+// itself runs in double). Deviations stream and bounce back like populations (w_q = w_opposite(q)).
+template <class T>
+FlowField solve_flow_stored_as(const FluidDomain& d, const FlowSettings& s) {
   const std::size_t N = d.nodes();
   const std::vector<std::uint32_t> pull = pull_table(d);
   const std::size_t slots = kQ * N + d.open_links.size();
-  std::vector<double> a(slots), b(slots);
+  std::vector<T> a(slots), b(slots);
   initialize(d, s, a);
   FlowField out;
   out.rho.assign(N, 1.0), out.ux.assign(N, 0.0), out.uy.assign(N, 0.0), out.uz.assign(N, 0.0);
@@ -175,13 +185,18 @@ FlowField solve_flow(const FluidDomain& d, const FlowSettings& s) {
       double buf[kQ][kBlock];
       for (int q = 0; q < kQ; ++q) {
         const std::uint32_t* from = &pull[q * N + n0];
-        for (std::size_t i = 0; i < count; ++i) buf[q][i] = a[from[i]];
+        const double w = kW[q];
+        for (std::size_t i = 0; i < count; ++i) buf[q][i] = static_cast<double>(a[from[i]]) + w;
       }
       if (record)
         collide_block(buf, count, s.relaxation, s.force, &out.rho[n0], &out.ux[n0], &out.uy[n0], &out.uz[n0]);
       else
         collide_block(buf, count, s.relaxation, s.force, nullptr, nullptr, nullptr, nullptr);
-      for (int q = 0; q < kQ; ++q) std::copy(buf[q], buf[q] + count, &b[q * N + n0]);
+      for (int q = 0; q < kQ; ++q) {
+        T* to = &b[q * N + n0];
+        const double w = kW[q];
+        for (std::size_t i = 0; i < count; ++i) to[i] = static_cast<T>(buf[q][i] - w);
+      }
     }
     a.swap(b);
     if (!record) continue;
@@ -207,10 +222,16 @@ FlowField solve_flow(const FluidDomain& d, const FlowSettings& s) {
   if (open) fill_ghosts(d, s, a);
   for (std::size_t n = 0; n < N; ++n) {
     double f[kQ];
-    for (int q = 0; q < kQ; ++q) f[q] = a[pull[q * N + n]];
+    for (int q = 0; q < kQ; ++q) f[q] = static_cast<double>(a[pull[q * N + n]]) + kW[q];
     out.dissipation += local_dissipation(f, s.relaxation, s.force);
   }
   return out;
+}
+
+}  // namespace
+
+FlowField solve_flow(const FluidDomain& d, const FlowSettings& s) {
+  return s.precision == Precision::single ? solve_flow_stored_as<float>(d, s) : solve_flow_stored_as<double>(d, s);
 }
 
 double driving_gradient(const FlowSettings& s, const FluidDomain& d) {

@@ -18,11 +18,16 @@
 
 namespace shearperm::lbm {
 
+/// Storage of the populations: double, or single (float, half the memory traffic; arithmetic stays
+/// double and the stored values are deviations from the rest state).
+enum class Precision { single, double_ };
+
 struct FlowSettings {
   Relaxation relaxation = trt(1.0);
   int axis = 0;                              // flow axis (convergence is judged on its velocity)
   std::array<double, 3> force{1e-6, 0, 0};  // body force density, lattice units
   double rho_inlet = 1.0, rho_outlet = 1.0;  // ghost densities on the open faces (domain.open_axis)
+  Precision precision = Precision::double_;
   long max_steps = 200000;
   long check_every = 200;
   double tolerance = 1e-9;  // relative change of the mean velocity between checks

@@ -101,6 +101,7 @@ PermeabilityResult compute_permeability(const PermeabilityRequest& r) {
   FlowSettings s;
   s.relaxation = relaxation_for(r);
   s.axis = r.axis;
+  s.precision = r.precision;
   s.force = {0, 0, 0};
   if (pressure) {
     const double drop = r.gradient * static_cast<double>(out.n[r.axis] + 1) / kCs2;  // density drop

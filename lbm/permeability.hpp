@@ -26,6 +26,7 @@ struct PermeabilityRequest {
   // (the paper's set-up); periodic: fully periodic, driven by a body force
   Boundary boundary = Boundary::pressure;
   bool mirror = false;              // periodic only: append the image reflected along the axis
+  Precision precision = Precision::double_;  // storage of the populations
   double gradient = 1e-5;           // driving pressure gradient (= body force density), lattice units
   long max_steps = 100000;
   long check_every = 100;

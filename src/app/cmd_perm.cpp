@@ -8,7 +8,7 @@
 namespace shearperm::app {
 namespace {
 struct PermOptions {
-  std::string image, axis = "x", collision = "trt", bc = "pressure", vti, output;
+  std::string image, axis = "x", collision = "trt", bc = "pressure", precision = "double", vti, output;
   lbm::PermeabilityRequest request;
 };
 
@@ -25,6 +25,8 @@ Subcommand add_perm(CLI::App& root, const GlobalOptions&) {
   cmd->add_option("--tau", r.tau, "relaxation time (viscosity (tau - 1/2)/3)")->capture_default_str();
   cmd->add_option("--magic", r.magic, "TRT magic parameter Λ")->capture_default_str();
   cmd->add_option("--bc", opt->bc, "pressure: fixed pressure on the two faces normal to the axis, no-slip on the others (the paper's); periodic: body force, fully periodic")->capture_default_str()->check(CLI::IsMember({"pressure", "periodic"}));
+  cmd->add_option("--precision", opt->precision, "population storage: double, or float (half the memory traffic, double arithmetic)")
+      ->capture_default_str()->check(CLI::IsMember({"float", "double"}));
   cmd->add_flag("--mirror", r.mirror, "with --bc periodic: append the image mirrored along the axis");
   cmd->add_option("--gradient", r.gradient, "driving pressure gradient (= body force density), lattice units")->capture_default_str();
   cmd->add_option("--tol", r.tolerance, "converged when k changes by less than this between checks")->capture_default_str();
@@ -41,6 +43,7 @@ Subcommand add_perm(CLI::App& root, const GlobalOptions&) {
     r.axis = axis_index(opt->axis);
     r.collision = opt->collision == "bgk" ? lbm::Collision::bgk : lbm::Collision::trt;
     r.boundary = opt->bc == "pressure" ? lbm::Boundary::pressure : lbm::Boundary::periodic;
+    r.precision = opt->precision == "float" ? lbm::Precision::single : lbm::Precision::double_;
     lbm::PermeabilityResult res;
     try {
       res = lbm::compute_permeability(r);
@@ -72,6 +75,7 @@ Subcommand add_perm(CLI::App& root, const GlobalOptions&) {
                {"tau", r.tau},
                {"bc", opt->bc},
                {"mirror", r.mirror},
+               {"precision", opt->precision},
                {"fluid_nodes", res.fluid_nodes},
                {"mflups", res.mflups},
                {"wall_s", res.wall_s},

@@ -174,3 +174,19 @@ TEST(PressureBoundary, RefusesMirrorAndNeedsTwoLayers) {
   r.mirror = true;
   EXPECT_THROW(compute_permeability(r), std::invalid_argument);
 }
+
+// Single-precision storage (deviations from rest, double arithmetic) against double storage.
+TEST(Precision, FloatStorageAgreesWithDouble) {
+  for (Boundary bc : {Boundary::periodic, Boundary::pressure}) {
+    PermeabilityRequest r = duct_request(12, 6);
+    r.boundary = bc;
+    r.tolerance = 1e-8;
+    const double k_double = compute_permeability(r).k;
+    r.precision = Precision::single;
+    const PermeabilityResult single = compute_permeability(r);
+    std::printf("[ precision ] duct, %s: k_float / k_double - 1 = %+.2e\n", bc == Boundary::pressure ? "pressure" : "periodic",
+                single.k / k_double - 1);
+    EXPECT_TRUE(single.converged);
+    EXPECT_NEAR(single.k, k_double, 1e-4 * k_double);
+  }
+}
