@@ -32,6 +32,12 @@ std::vector<std::uint32_t> pull_table(const FluidDomain& d) {
   return pull;
 }
 
+/// The paper's Eq. 10 (second-order equilibrium, c_s² = 1/3).
+double equilibrium(int q, double rho, double u0, double u1, double u2) {
+  const double cu = kC[q][0] * u0 + kC[q][1] * u1 + kC[q][2] * u2;
+  return kW[q] * rho * (1.0 + 3.0 * cu + 4.5 * cu * cu - 1.5 * (u0 * u0 + u1 * u1 + u2 * u2));
+}
+
 /// 2 ε:ε at one node from its pre-collision populations (see FlowField::dissipation).
 double local_dissipation(const double (&f)[kQ], const Relaxation& r, const std::array<double, 3>& F) {
   double rho = 0, j[3] = {0, 0, 0};
@@ -40,11 +46,9 @@ double local_dissipation(const double (&f)[kQ], const Relaxation& r, const std::
     for (int a = 0; a < 3; ++a) j[a] += f[q] * kC[q][a];
   }
   const double u[3] = {(j[0] + 0.5 * F[0]) / rho, (j[1] + 0.5 * F[1]) / rho, (j[2] + 0.5 * F[2]) / rho};
-  const double uu = u[0] * u[0] + u[1] * u[1] + u[2] * u[2];
   double pi[3][3] = {};
   for (int q = 0; q < kQ; ++q) {
-    const double cu = kC[q][0] * u[0] + kC[q][1] * u[1] + kC[q][2] * u[2];
-    const double neq = f[q] - kW[q] * rho * (1.0 + 3.0 * cu + 4.5 * cu * cu - 1.5 * uu);
+    const double neq = f[q] - equilibrium(q, rho, u[0], u[1], u[2]);
     for (int a = 0; a < 3; ++a)
       for (int b = 0; b < 3; ++b) pi[a][b] += kC[q][a] * kC[q][b] * neq;
   }
@@ -97,11 +101,6 @@ void collide_block(double (&buf)[kQ][kBlock], std::size_t count, const Relaxatio
       fo[i] += d_even - d_odd;
     }
   }
-}
-
-double equilibrium(int q, double rho, double u0, double u1, double u2) {
-  const double cu = kC[q][0] * u0 + kC[q][1] * u1 + kC[q][2] * u2;
-  return kW[q] * rho * (1.0 + 3.0 * cu + 4.5 * cu * cu - 1.5 * (u0 * u0 + u1 * u1 + u2 * u2));
 }
 
 /// Ghost populations of the open faces from the current (post-collision) populations. Storage holds
