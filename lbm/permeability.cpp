@@ -131,6 +131,7 @@ PermeabilityResult compute_permeability(const PermeabilityRequest& r) {
   out.fluid_nodes = static_cast<std::int64_t>(domain.nodes());
   out.mflups = static_cast<double>(domain.nodes()) * static_cast<double>(out.steps) / solve_s / 1e6;
   out.voxel_of_node = domain.voxel_of_node;
+  out.velocity_scale = s.relaxation.viscosity() * r.dx * r.dx / driving_gradient(s, domain);
   out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;
 }

@@ -53,6 +53,7 @@ struct PermeabilityResult {
   double wall_s = 0;
   std::array<std::int64_t, 3> n{0, 0, 0};  // domain simulated (mirrored: twice the axis length)
   std::vector<std::int64_t> voxel_of_node; // for the velocity field output
+  double velocity_scale = 0;     // lattice velocity -> velocity per unit (∇p/μ) [m²]: ν dx² / G
   FlowField flow;
 };
 

@@ -50,11 +50,9 @@ Subcommand add_perm(CLI::App& root, const GlobalOptions&) {
     } catch (const std::invalid_argument& e) {
       throw InputError(opt->image, 0, e.what());
     }
-    if (!opt->vti.empty() && res.percolating) {
-      const double nu = r.collision == lbm::Collision::bgk ? lbm::bgk(r.tau).viscosity() : lbm::trt(r.tau, r.magic).viscosity();
+    if (!opt->vti.empty() && res.percolating)
       lbm::write_velocity_vti(opt->vti, res.n, r.dx, image.grid.origin, res.voxel_of_node, res.flow.ux, res.flow.uy, res.flow.uz,
-                              nu / r.gradient * r.dx * r.dx);
-    }
+                              res.velocity_scale);
     emit_json({{"k", res.k},
                {"k_darcy", res.k / lbm::kDarcy},
                {"k_dissipation", res.k_dissipation},

@@ -87,7 +87,15 @@ else:
     expect_failure("perm wrong axis", ["perm", ok_img, "--axis", "w"], "--axis")
     write("solid.raw", b"\xff" * 1000, "wb")
     expect_failure("perm all solid", ["perm", write("solid.mhd", header.replace("ok.raw", "solid.raw"))], "all solid")
-    res = run("perm", ok_img, "--axis", "z", "--max-steps", "300")
+    vti = os.path.join(work, "v.vti")
+    res = run("perm", ok_img, "--axis", "z", "--max-steps", "300", "--vti", vti)
+    if res.returncode == 0:
+        import xml.etree.ElementTree as ET
+        arrays = {a.get("Name"): a.text.split() for a in ET.parse(vti).getroot().iter("DataArray")}
+        if len(arrays.get("velocity", [])) != 3 * 1000 or len(arrays.get("fluid", [])) != 1000:
+            failures.append(f"perm --vti: wrong array sizes {[(k, len(v)) for k, v in arrays.items()]}")
+        elif sum(map(int, arrays["fluid"])) == 0 or max(abs(float(x)) for x in arrays["velocity"]) == 0:
+            failures.append("perm --vti: no fluid or no flow in the field")
     if res.returncode != 0:
         failures.append(f"perm on a good image failed: {res.stderr}")
     else:
