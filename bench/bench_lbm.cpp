@@ -11,6 +11,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include "case_args.hpp"
 #include "lbm/fluid_domain.hpp"
 #include "lbm/flow_solver.hpp"
 #include "lbm/percolation.hpp"
@@ -59,22 +60,14 @@ void register_case(const std::string& name, const std::string& path, int axis) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::vector<char*> rest{argv[0]};
+  auto args = shearperm::bench::split_case_args(argc, argv);
   benchmark::RegisterBenchmark("stream_triad", stream_triad)->Unit(benchmark::kMillisecond)->UseRealTime();
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    if (arg.rfind("--case=", 0) != 0) {
-      rest.push_back(argv[i]);
-      continue;
-    }
-    const std::string body = arg.substr(7);
-    const auto c1 = body.find(','), c2 = body.find(',', c1 + 1);
-    const std::string axis = c2 == std::string::npos ? "x" : body.substr(c2 + 1);
-    register_case(body.substr(0, c1), body.substr(c1 + 1, c2 == std::string::npos ? std::string::npos : c2 - c1 - 1),
-                  axis == "y" ? 1 : axis == "z" ? 2 : 0);
+  for (const auto& f : args.cases) {
+    const std::string axis = f.size() > 2 ? f[2] : "x";
+    register_case(f.at(0), f.at(1), axis == "y" ? 1 : axis == "z" ? 2 : 0);
   }
-  int n = static_cast<int>(rest.size());
-  benchmark::Initialize(&n, rest.data());
+  int n = static_cast<int>(args.rest.size());
+  benchmark::Initialize(&n, args.rest.data());
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
   return 0;

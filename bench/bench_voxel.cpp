@@ -9,6 +9,7 @@
 #include <omp.h>
 #include <tbb/global_control.h>
 
+#include "case_args.hpp"
 #include "voxel/euler_number.hpp"
 #include "voxel/morphology.hpp"
 #include "voxel/particles_io.hpp"
@@ -65,20 +66,13 @@ void register_case(const Case& c) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::vector<char*> rest{argv[0]};
+  auto args = shearperm::bench::split_case_args(argc, argv);
   std::vector<Case> cases;
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    if (arg.rfind("--case=", 0) != 0) {
-      rest.push_back(argv[i]);
-      continue;
-    }
-    const std::string body = arg.substr(7);
-    const auto c1 = body.find(','), c2 = body.find(',', c1 + 1);
+  for (const auto& f : args.cases) {
     Case c;
-    c.name = body.substr(0, c1);
-    c.packing = read_particles_csv(body.substr(c1 + 1, c2 - c1 - 1));
-    c.spec.dx = std::stod(body.substr(c2 + 1));
+    c.name = f.at(0);
+    c.packing = read_particles_csv(f.at(1));
+    c.spec.dx = std::stod(f.at(2));
     c.spec.box = *c.packing.box;
     c.spec.cell = c.packing.box;
     c.spec.periodic = c.packing.periodic;
@@ -87,8 +81,8 @@ int main(int argc, char** argv) {
   }
   tbb::global_control tbb_threads(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(omp_get_max_threads()));
   for (const Case& c : cases) register_case(c);
-  int n = static_cast<int>(rest.size());
-  benchmark::Initialize(&n, rest.data());
+  int n = static_cast<int>(args.rest.size());
+  benchmark::Initialize(&n, args.rest.data());
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
   return 0;
