@@ -211,6 +211,7 @@ FlowField solve_flow_stored_as(const FluidDomain& d, const FlowSettings& s) {
     const double now = out.superficial[s.axis];
     out.relative_change = std::abs(now - previous) / std::max(std::abs(now), 1e-300);
     previous = now;
+    if (s.on_check) s.on_check(out.steps, out.relative_change);
     if (out.relative_change < s.tolerance) {
       out.converged = true;
       break;

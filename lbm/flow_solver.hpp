@@ -11,6 +11,7 @@
 // and antisymmetric parts for TRT. Deterministic for a thread count (no reductions in the update;
 // the convergence check sums in node order).
 #include <array>
+#include <functional>
 #include <vector>
 
 #include "lbm/collision.hpp"
@@ -28,6 +29,8 @@ struct FlowSettings {
   std::array<double, 3> force{1e-6, 0, 0};  // body force density, lattice units
   double rho_inlet = 1.0, rho_outlet = 1.0;  // ghost densities on the open faces (domain.open_axis)
   Precision precision = Precision::double_;
+  // called at every convergence check with (step, relative change); for progress output
+  std::function<void(long, double)> on_check;
   long max_steps = 200000;
   long check_every = 200;
   double tolerance = 1e-9;  // relative change of the mean velocity between checks

@@ -113,6 +113,7 @@ PermeabilityResult compute_permeability(const PermeabilityRequest& r) {
   s.max_steps = r.max_steps;
   s.check_every = r.check_every;
   s.tolerance = r.tolerance;
+  s.on_check = r.on_check;
   const auto t_solve = std::chrono::steady_clock::now();
   out.flow = solve_flow(domain, s);
   const double solve_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_solve).count();

@@ -4,6 +4,7 @@
 // percolating pores, make the domain (mirrored if asked), solve, evaluate.
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -31,6 +32,7 @@ struct PermeabilityRequest {
   long max_steps = 100000;
   long check_every = 100;
   double tolerance = 1e-6;          // relative change of k between checks
+  std::function<void(long, double)> on_check;  // progress: (step, relative change) at each check
 };
 
 struct PermeabilityResult {

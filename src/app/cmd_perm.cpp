@@ -1,4 +1,8 @@
 // shearperm perm IMG.mhd --axis x|y|z [--collision bgk|trt] [--tau T] [--bc pressure|periodic] [--mirror] [--tol E] [--vti F]
+#include <cstdio>
+#include <memory>
+#include <unistd.h>
+
 #include "common.hpp"
 #include "core/error.hpp"
 #include "lbm/permeability.hpp"
@@ -15,7 +19,7 @@ struct PermOptions {
 int axis_index(const std::string& axis) { return axis == "x" ? 0 : axis == "y" ? 1 : 2; }
 }  // namespace
 
-Subcommand add_perm(CLI::App& root, const GlobalOptions&) {
+Subcommand add_perm(CLI::App& root, const GlobalOptions& global) {
   auto opt = std::make_shared<PermOptions>();
   auto& r = opt->request;
   CLI::App* cmd = root.add_subcommand("perm", "lattice Boltzmann (D3Q19) permeability of a binary image along one axis");
@@ -34,8 +38,16 @@ Subcommand add_perm(CLI::App& root, const GlobalOptions&) {
   cmd->add_option("--max-steps", r.max_steps, "step limit")->capture_default_str();
   cmd->add_option("--vti", opt->vti, "write the velocity field (VTK ImageData) here");
   cmd->add_option("-o,--output", opt->output, "also write the JSON here");
-  return {cmd, [opt] {
+  return {cmd, [opt, &global] {
     auto r = opt->request;
+    // progress on stderr for long runs: a terminal only, and not with --quiet
+    auto progress_shown = std::make_shared<bool>(false);
+    if (!global.quiet && ::isatty(STDERR_FILENO) == 1)
+      r.on_check = [max = r.max_steps, tol = r.tolerance, progress_shown](long step, double change) {
+        *progress_shown = true;
+        std::fprintf(stderr, "\rperm: step %ld of at most %ld, relative change %.2e (converged below %.0e)   ", step, max, change, tol);
+        std::fflush(stderr);
+      };
     const voxel::Image image = voxel::read_metaimage(opt->image);
     r.n = image.grid.n;
     r.solid = image.data;
@@ -45,10 +57,16 @@ Subcommand add_perm(CLI::App& root, const GlobalOptions&) {
     r.boundary = opt->bc == "pressure" ? lbm::Boundary::pressure : lbm::Boundary::periodic;
     r.precision = opt->precision == "float" ? lbm::Precision::single : lbm::Precision::double_;
     lbm::PermeabilityResult res;
-    try {
-      res = lbm::compute_permeability(r);
-    } catch (const std::invalid_argument& e) {
-      throw InputError(opt->image, 0, e.what());
+    {
+      // ends the progress line however the solve ends, so an error message starts on its own line
+      const std::unique_ptr<bool, void (*)(bool*)> end_line(progress_shown.get(), [](bool* shown) {
+        if (*shown) std::fputc('\n', stderr);
+      });
+      try {
+        res = lbm::compute_permeability(r);
+      } catch (const std::invalid_argument& e) {
+        throw InputError(opt->image, 0, e.what());
+      }
     }
     if (!opt->vti.empty() && res.percolating)
       lbm::write_velocity_vti(opt->vti, res.n, r.dx, image.grid.origin, res.voxel_of_node, res.flow.ux, res.flow.uy, res.flow.uz,
