@@ -7,5 +7,8 @@ add_executable(shearperm
   cmd_sample_packing.cpp
   cmd_perm.cpp
   cmd_dem.cpp
-  cmd_foam.cpp)
-target_link_libraries(shearperm PRIVATE shearperm_voxel shearperm_lbm shearperm_dem shearperm_foam shearperm_core CLI11::CLI11 OpenMP::OpenMP_CXX)
+  cmd_foam.cpp
+  cmd_shear.cpp
+  cmd_micro.cpp
+  shear_output.cpp)
+target_link_libraries(shearperm PRIVATE shearperm_voxel shearperm_lbm shearperm_dem shearperm_micro shearperm_foam shearperm_core CLI11::CLI11 OpenMP::OpenMP_CXX)

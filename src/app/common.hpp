@@ -1,5 +1,6 @@
 #pragma once
 // Shared pieces of the subcommands: registration, option parsing helpers, JSON output, error policy.
+#include <filesystem>
 #include <functional>
 #include <memory>
 #include <string>
@@ -34,6 +35,17 @@ Subcommand add_sample_packing(CLI::App& root, const GlobalOptions& global);
 Subcommand add_perm(CLI::App& root, const GlobalOptions& global);
 Subcommand add_dem(CLI::App& root, const GlobalOptions& global);
 Subcommand add_foam(CLI::App& root, const GlobalOptions& global);
+Subcommand add_shear(CLI::App& root, const GlobalOptions& global);
+Subcommand add_micro(CLI::App& root, const GlobalOptions& global);
+
+/// The micro stage of a shear run (cmd_micro.cpp), also run at the end of `shear`.
+struct MicroOptions {
+  double from = 0.10, to = 0.12;  // snapshot strains of the increment (the paper's Fig. 8); else the last two
+  double slab = 0;                // m, 0: D50
+  double cell = 0;                // m, 0: 4 D50
+  int bins = 18;
+};
+nlohmann::json analyse_shear_run(const std::filesystem::path& run, const MicroOptions& options);
 
 /// Parses "x0,y0,z0,x1,y1,z1" (metres) for an option; throws InputError.
 voxel::Box parse_box(const std::string& text, const std::string& option);

@@ -28,6 +28,8 @@ int main(int argc, char** argv) {
       app::add_perm(root, global),
       app::add_dem(root, global),
       app::add_foam(root, global),
+      app::add_shear(root, global),
+      app::add_micro(root, global),
   };
 
   CLI11_PARSE(root, argc, argv);

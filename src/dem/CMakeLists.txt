@@ -6,6 +6,8 @@ add_library(shearperm_dem
   packing.cpp
   restitution.cpp
   scene.cpp
+  simple_shear.cpp
+  shear_scene.cpp
   world.cpp
   world_io.cpp)
 target_include_directories(shearperm_dem PUBLIC ${PROJECT_SOURCE_DIR}/src)

@@ -61,13 +61,18 @@ Eigen::Matrix3d world_stress(const World& w) {
 CompactionResult compact_isotropic(World& w, const CompactionSettings& s) {
   CompactionResult out;
   long held = 0;
+  double sigma = 0;
+  const long every = std::max(1L, s.measure_every);
   for (out.steps = 0; out.steps < s.max_steps && held < s.hold_steps; ++out.steps) {
-    const double sigma = world_stress(w).trace() / 3;
-    const double error = std::clamp((s.target_mean_stress - sigma) / s.target_mean_stress, -1.0, 1.0);
-    const double rate = -s.max_rate * error;  // shrink below the target, relax above
-    w.set_box_strain_rate(Vec3(rate, rate, rate));
+    if (out.steps % every == 0) {
+      sigma = world_stress(w).trace() / 3;
+      const double error = std::clamp((s.target_mean_stress - sigma) / s.target_mean_stress, -1.0, 1.0);
+      const double rate = -s.max_rate * error;  // shrink below the target, relax above
+      w.set_box_strain_rate(Vec3(rate, rate, rate));
+      if (s.progress) s.progress(out.steps, sigma);
+      held = std::abs(sigma - s.target_mean_stress) < s.tolerance * s.target_mean_stress ? held + every : 0;
+    }
     w.step();
-    held = std::abs(sigma - s.target_mean_stress) < s.tolerance * s.target_mean_stress ? held + 1 : 0;
   }
   w.set_box_strain_rate(Vec3::Zero());
   out.reached = held >= s.hold_steps;

@@ -3,6 +3,7 @@
 // placed sparse and at random in a periodic cell, then compacted isotropically, without friction,
 // by shrinking the cell under a stress servo to a target mean stress (Eq. 3).
 #include <cstdint>
+#include <functional>
 
 #include "core/grain_size.hpp"
 #include "dem/world.hpp"
@@ -23,6 +24,8 @@ struct CompactionSettings {
   long hold_steps = 2000;             // consecutive steps within the tolerance to stop
   double max_rate = 200;              // 1/s, ceiling of the cell's strain rate
   long max_steps = 2000000;
+  long measure_every = 10;            // steps between stress evaluations (the rate is held between)
+  std::function<void(long step, double mean_stress)> progress;  // called at each evaluation, if set
 };
 
 struct CompactionResult {

@@ -6,90 +6,12 @@
 #include <set>
 #include <sstream>
 
-#include <toml++/toml.h>
-
+#include "dem/scene_toml.hpp"
 #include "core/error.hpp"
 #include "dem/restitution.hpp"
 
 namespace shearperm::dem {
-namespace {
-
-struct Reader {
-  std::string file;
-
-  long line_of(const toml::node& n) const { return static_cast<long>(n.source().begin.line); }
-
-  [[noreturn]] void fail(const toml::node& n, const std::string& problem, const std::string& hint = "") const {
-    throw InputError(file, line_of(n), problem, hint);
-  }
-
-  void only_keys(const toml::table& t, const std::string& section, const std::set<std::string>& allowed) const {
-    for (auto&& [key, value] : t)
-      if (!allowed.count(std::string(key.str()))) {
-        std::string list;
-        for (const auto& k : allowed) list += (list.empty() ? "" : ", ") + k;
-        fail(value, "unknown key '" + std::string(key.str()) + "' in [" + section + "]", "allowed: " + list);
-      }
-  }
-
-  std::optional<double> number(const toml::table& t, const std::string& key) const {
-    const toml::node* n = t.get(key);
-    if (!n) return std::nullopt;
-    const auto v = n->value<double>();
-    if (!v || !std::isfinite(*v)) fail(*n, "'" + key + "' must be a finite number");
-    return v;
-  }
-
-  double required(const toml::table& t, const std::string& key, const std::string& section) const {
-    const auto v = number(t, key);
-    if (!v) fail(t, "[" + section + "] needs '" + key + "'");
-    return *v;
-  }
-
-  std::optional<Vec3> vector(const toml::table& t, const std::string& key) const {
-    const toml::node* n = t.get(key);
-    if (!n) return std::nullopt;
-    const toml::array* a = n->as_array();
-    if (!a || a->size() != 3) fail(*n, "'" + key + "' must be an array of 3 numbers");
-    Vec3 v;
-    for (int c = 0; c < 3; ++c) {
-      const auto x = (*a)[static_cast<std::size_t>(c)].value<double>();
-      if (!x || !std::isfinite(*x)) fail(*n, "'" + key + "' must be an array of 3 finite numbers");
-      v[c] = *x;
-    }
-    return v;
-  }
-
-  std::optional<std::string> text(const toml::table& t, const std::string& key) const {
-    const toml::node* n = t.get(key);
-    if (!n) return std::nullopt;
-    const auto s = n->value<std::string>();
-    if (!s) fail(*n, "'" + key + "' must be a string");
-    return s;
-  }
-
-  std::optional<bool> flag(const toml::table& t, const std::string& key) const {
-    const toml::node* n = t.get(key);
-    if (!n) return std::nullopt;
-    const auto b = n->value<bool>();
-    if (!b) fail(*n, "'" + key + "' must be true or false");
-    return b;
-  }
-
-  /// The tables of an array of tables `[[name]]` (none when absent).
-  std::vector<const toml::table*> tables(const toml::table& root, const std::string& name) const {
-    std::vector<const toml::table*> out;
-    const toml::node* n = root.get(name);
-    if (!n) return out;
-    const toml::array* a = n->as_array();
-    if (!a) fail(*n, "'" + name + "' must be written [[" + name + "]] (an array of tables)");
-    for (const toml::node& e : *a) {
-      if (!e.as_table()) fail(e, "each [[" + name + "]] entry must be a table");
-      out.push_back(e.as_table());
-    }
-    return out;
-  }
-};
+namespace scene_toml {
 
 Material read_material(const Reader& rd, const toml::table& t) {
   rd.only_keys(t, "material", {"name", "young", "shear_modulus", "poisson", "density", "friction", "restitution", "damping"});
@@ -115,71 +37,37 @@ Material read_material(const Reader& rd, const toml::table& t) {
   return m;
 }
 
-int material_index(const Reader& rd, const toml::table& t, const std::map<std::string, int>& names, const std::string& section) {
-  const auto name = rd.text(t, "material");
-  if (!name) rd.fail(t, "[" + section + "] needs 'material'");
-  const auto it = names.find(*name);
-  if (it == names.end()) rd.fail(*t.get("material"), "unknown material '" + *name + "'", "define it in a [[material]] table");
-  return it->second;
-}
+const std::set<std::string> kSettingsKeys = {"dt", "safety", "tangential", "mass_damping", "gravity", "skin", "damping_components",
+                                            "damping_mass", "record_contacts"};
 
-void read_run(const Reader& rd, const toml::table& t, Scene& s) {
-  rd.only_keys(t, "run", {"duration", "dt", "safety", "tangential", "mass_damping", "gravity", "skin", "damping_components",
-                          "damping_mass", "record_contacts", "history_every", "checkpoint_every"});
-  s.duration = rd.required(t, "duration", "run");
-  if (!(s.duration > 0)) rd.fail(*t.get("duration"), "duration must be positive");
-  s.settings.dt = rd.number(t, "dt").value_or(0.0);
-  if (t.get("dt") && !(s.settings.dt > 0)) rd.fail(*t.get("dt"), "dt must be positive (leave it out for the automatic step)");
-  s.settings.safety = rd.number(t, "safety").value_or(s.settings.safety);
-  s.settings.mass_damping = rd.number(t, "mass_damping").value_or(0.0);
-  s.settings.skin = rd.number(t, "skin").value_or(0.0);
-  s.settings.gravity = rd.vector(t, "gravity").value_or(Vec3::Zero());
-  s.settings.record_contacts = rd.flag(t, "record_contacts").value_or(true);
-  s.history_every = static_cast<long>(rd.number(t, "history_every").value_or(0.0));
-  s.checkpoint_every = static_cast<long>(rd.number(t, "checkpoint_every").value_or(0.0));
+void read_settings(const Reader& rd, const toml::table& t, Settings& s) {
+  s.dt = rd.number(t, "dt").value_or(0.0);
+  if (t.get("dt") && !(s.dt > 0)) rd.fail(*t.get("dt"), "dt must be positive (leave it out for the automatic step)");
+  s.safety = rd.number(t, "safety").value_or(s.safety);
+  s.mass_damping = rd.number(t, "mass_damping").value_or(0.0);
+  s.skin = rd.number(t, "skin").value_or(0.0);
+  s.gravity = rd.vector(t, "gravity").value_or(Vec3::Zero());
+  s.record_contacts = rd.flag(t, "record_contacts").value_or(s.record_contacts);
   if (const auto law = rd.text(t, "tangential")) {
-    if (*law == "thornton-randall") s.settings.tangential = TangentialModel::thornton_randall;
-    else if (*law == "mindlin") s.settings.tangential = TangentialModel::mindlin;
+    if (*law == "thornton-randall") s.tangential = TangentialModel::thornton_randall;
+    else if (*law == "mindlin") s.tangential = TangentialModel::mindlin;
     else rd.fail(*t.get("tangential"), "tangential must be \"thornton-randall\" or \"mindlin\"");
   }
   if (const auto c = rd.text(t, "damping_components")) {
-    if (*c == "normal+tangential") s.settings.damping = {true, true};
-    else if (*c == "normal") s.settings.damping = {true, false};
-    else if (*c == "tangential") s.settings.damping = {false, true};
-    else if (*c == "none") s.settings.damping = {false, false};
+    if (*c == "normal+tangential") s.damping = {true, true};
+    else if (*c == "normal") s.damping = {true, false};
+    else if (*c == "tangential") s.damping = {false, true};
+    else if (*c == "none") s.damping = {false, false};
     else rd.fail(*t.get("damping_components"), "damping_components must be normal+tangential, normal, tangential or none");
   }
   if (const auto m = rd.text(t, "damping_mass")) {
-    if (*m == "reduced") s.settings.damping_mass = DampingMass::reduced;
-    else if (*m == "lighter") s.settings.damping_mass = DampingMass::lighter;
+    if (*m == "reduced") s.damping_mass = DampingMass::reduced;
+    else if (*m == "lighter") s.damping_mass = DampingMass::lighter;
     else rd.fail(*t.get("damping_mass"), "damping_mass must be \"reduced\" (m1 m2/(m1+m2)) or \"lighter\" (the smaller mass)");
   }
 }
 
-void read_particle(const Reader& rd, const toml::table& t, const std::map<std::string, int>& names, Scene& s) {
-  rd.only_keys(t, "particle", {"material", "position", "radius", "velocity", "angular_velocity", "motion", "body"});
-  const int mat = material_index(rd, t, names, "particle");
-  const auto x = rd.vector(t, "position");
-  if (!x) rd.fail(t, "[[particle]] needs 'position'");
-  const double r = rd.required(t, "radius", "particle");
-  if (!(r > 0)) rd.fail(*t.get("radius"), "radius must be positive");
-  s.particles.add(*x, r, mat, s.materials[static_cast<std::size_t>(mat)].density);
-  s.particles.velocity.back() = rd.vector(t, "velocity").value_or(Vec3::Zero());
-  s.particles.angular_velocity.back() = rd.vector(t, "angular_velocity").value_or(Vec3::Zero());
-  if (const auto motion = rd.text(t, "motion")) {
-    if (*motion == "fixed") s.particles.motion.back() = Motion::fixed;
-    else if (*motion == "driven") {
-      s.particles.motion.back() = Motion::driven;
-      s.particles.driven_velocity.back() = s.particles.velocity.back();
-      s.particles.driven_angular_velocity.back() = s.particles.angular_velocity.back();
-    } else if (*motion != "free") rd.fail(*t.get("motion"), "motion must be free, fixed or driven");
-  }
-  if (const auto b = rd.number(t, "body")) {
-    if (*b < 0 || *b != std::floor(*b) || static_cast<std::size_t>(*b) >= s.bodies.size())
-      rd.fail(*t.get("body"), "body must be the index (from 0) of a [[body]] table");
-    s.bodies[static_cast<std::size_t>(*b)].members.push_back(static_cast<int>(s.particles.size() - 1));
-  }
-}
+namespace {
 
 void apply_override(toml::table& root, const std::string& text) {
   const auto eq = text.find('=');
@@ -224,8 +112,7 @@ void apply_override(toml::table& root, const std::string& text) {
 
 }  // namespace
 
-Scene load_scene(const std::filesystem::path& path, const std::vector<std::string>& overrides, const PackingReader& read_packing) {
-  Reader rd{path.string()};
+toml::table parse_with_overrides(const std::filesystem::path& path, const std::vector<std::string>& overrides) {
   toml::table root;
   try {
     root = toml::parse_file(path.string());
@@ -233,6 +120,65 @@ Scene load_scene(const std::filesystem::path& path, const std::vector<std::strin
     throw InputError(path.string(), static_cast<long>(e.source().begin.line), std::string(e.description()), "fix the TOML syntax");
   }
   for (const std::string& o : overrides) apply_override(root, o);
+  return root;
+}
+
+}  // namespace scene_toml
+
+namespace {
+
+using scene_toml::Reader;
+using scene_toml::read_material;
+
+int material_index(const Reader& rd, const toml::table& t, const std::map<std::string, int>& names, const std::string& section) {
+  const auto name = rd.text(t, "material");
+  if (!name) rd.fail(t, "[" + section + "] needs 'material'");
+  const auto it = names.find(*name);
+  if (it == names.end()) rd.fail(*t.get("material"), "unknown material '" + *name + "'", "define it in a [[material]] table");
+  return it->second;
+}
+
+void read_run(const Reader& rd, const toml::table& t, Scene& s) {
+  std::set<std::string> keys = scene_toml::kSettingsKeys;
+  keys.insert({"duration", "history_every", "checkpoint_every"});
+  rd.only_keys(t, "run", keys);
+  s.duration = rd.required(t, "duration", "run");
+  if (!(s.duration > 0)) rd.fail(*t.get("duration"), "duration must be positive");
+  scene_toml::read_settings(rd, t, s.settings);
+  s.history_every = static_cast<long>(rd.number(t, "history_every").value_or(0.0));
+  s.checkpoint_every = static_cast<long>(rd.number(t, "checkpoint_every").value_or(0.0));
+}
+
+void read_particle(const Reader& rd, const toml::table& t, const std::map<std::string, int>& names, Scene& s) {
+  rd.only_keys(t, "particle", {"material", "position", "radius", "velocity", "angular_velocity", "motion", "body"});
+  const int mat = material_index(rd, t, names, "particle");
+  const auto x = rd.vector(t, "position");
+  if (!x) rd.fail(t, "[[particle]] needs 'position'");
+  const double r = rd.required(t, "radius", "particle");
+  if (!(r > 0)) rd.fail(*t.get("radius"), "radius must be positive");
+  s.particles.add(*x, r, mat, s.materials[static_cast<std::size_t>(mat)].density);
+  s.particles.velocity.back() = rd.vector(t, "velocity").value_or(Vec3::Zero());
+  s.particles.angular_velocity.back() = rd.vector(t, "angular_velocity").value_or(Vec3::Zero());
+  if (const auto motion = rd.text(t, "motion")) {
+    if (*motion == "fixed") s.particles.motion.back() = Motion::fixed;
+    else if (*motion == "driven") {
+      s.particles.motion.back() = Motion::driven;
+      s.particles.driven_velocity.back() = s.particles.velocity.back();
+      s.particles.driven_angular_velocity.back() = s.particles.angular_velocity.back();
+    } else if (*motion != "free") rd.fail(*t.get("motion"), "motion must be free, fixed or driven");
+  }
+  if (const auto b = rd.number(t, "body")) {
+    if (*b < 0 || *b != std::floor(*b) || static_cast<std::size_t>(*b) >= s.bodies.size())
+      rd.fail(*t.get("body"), "body must be the index (from 0) of a [[body]] table");
+    s.bodies[static_cast<std::size_t>(*b)].members.push_back(static_cast<int>(s.particles.size() - 1));
+  }
+}
+
+}  // namespace
+
+Scene load_scene(const std::filesystem::path& path, const std::vector<std::string>& overrides, const PackingReader& read_packing) {
+  Reader rd{path.string()};
+  toml::table root = scene_toml::parse_with_overrides(path, overrides);
   rd.only_keys(root, "top level", {"material", "particle", "packing", "plane", "box", "run", "body"});
 
   Scene s;

@@ -118,6 +118,7 @@ class World {
   static constexpr std::size_t kSpatialSortMin = 1024;
   Particles& particles() { return p_; }
   std::vector<RigidBody>& bodies() { return bodies_; }
+  const std::vector<RigidBody>& bodies() const { return bodies_; }
   const PeriodicBox& box() const { return box_; }
   Vec3 synchronized_velocity(std::size_t i) const;
   Vec3 synchronized_angular_velocity(std::size_t i) const;

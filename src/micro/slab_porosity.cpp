@@ -20,9 +20,9 @@ std::vector<double> slab_porosity(const std::vector<Sphere>& spheres, int axis, 
   std::vector<double> solid(static_cast<std::size_t>(slabs), 0.0);
   const double period = box.periodic[axis] ? box.length(axis) : 0.0;
   for (const Sphere& s : spheres)
-    for (const double shift : {0.0, -period, period}) {
-      if (shift != 0.0 && period == 0.0) continue;
-      const double c = s.centre[axis] + shift;
+    for (int image = -1; image <= 1; ++image) {
+      if (image != 0 && period == 0.0) continue;  // (a ±0.0 shift would count the sphere three times)
+      const double c = s.centre[axis] + image * period;
       const int first = std::max(0, static_cast<int>(std::floor((c - s.radius - lo) / h)));
       const int last = std::min(slabs - 1, static_cast<int>(std::floor((c + s.radius - lo) / h)));
       for (int k = first; k <= last; ++k) solid[static_cast<std::size_t>(k)] += sphere_slab_volume(c, s.radius, lo + k * h, lo + (k + 1) * h);

@@ -2,7 +2,8 @@
 // Homogenized stress of a granular assembly, the paper's Eq. 3 (Christoffersen, Mehrabadi &
 // Nemat-Nasser 1981): σ_ij = (1/V) Σ_contacts f_i l_j, f the contact force on the grain at the end
 // of the branch vector l (from one centre to the other), V the assembly volume. Compression is
-// negative (the mechanics sign convention); a pair pushing apart gives f parallel to l.
+// positive (the soil-mechanics convention, as the paper's 416 kPa): a pair pushing apart gives f
+// parallel to l and a positive σ along l.
 #include <Eigen/Core>
 #include <vector>
 

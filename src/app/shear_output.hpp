@@ -1,0 +1,35 @@
+#pragma once
+// What `shearperm shear` measures and writes: the history row (Eq. 3 over the grains between the
+// platens, porosity, coordination, sliding, energies) and the snapshots (particles CSV with
+// cumulative rotations, .vtp for ParaView, contacts CSV).
+#include <filesystem>
+#include <string>
+
+#include <Eigen/Core>
+
+#include "dem/simple_shear.hpp"
+
+namespace shearperm::app {
+
+struct ShearMeasures {
+  Eigen::Matrix3d stress = Eigen::Matrix3d::Zero();  // Eq. 3 over V_Ω = A H, compression positive, Pa
+  double mean_stress = 0;
+  double stress_ratio = 0;     // -σ_xy/σ_yy: σ_xy < 0 (compression positive) resists the +x motion of the top
+  double porosity = 0;         // 1 - solid volume between the platens' inner faces / A H (exact caps)
+  double coordination = 0;     // contacts per free grain (a grain-platen contact counts once)
+  double sliding_fraction = 0; // of the touching contacts
+  std::size_t contacts = 0;
+};
+
+ShearMeasures measure(const dem::SimpleShear& shear);
+
+/// The history.csv header and one row.
+std::string history_header();
+std::string history_row(const dem::SimpleShear& shear, const ShearMeasures& m, double wall_s);
+
+/// RUN/snapshots/strain_S.csv, strain_S.vtp and contacts_S.csv (S with three decimals), written
+/// atomically. `d50` goes into the metadata for the micro stage.
+void write_snapshot(const std::filesystem::path& run_dir, const dem::SimpleShear& shear, double label_strain, double d50);
+std::filesystem::path snapshot_path(const std::filesystem::path& run_dir, const std::string& kind, double strain, const std::string& ext);
+
+}  // namespace shearperm::app

@@ -1,0 +1,110 @@
+#include "dem/shear_scene.hpp"
+
+#include <cmath>
+
+#include "dem/scene_toml.hpp"
+
+namespace shearperm::dem {
+namespace {
+
+using scene_toml::Reader;
+
+double positive(const Reader& rd, const toml::table& t, const std::string& key, double fallback) {
+  const auto v = rd.number(t, key);
+  if (v && !(*v > 0)) rd.fail(*t.get(key), "'" + key + "' must be positive");
+  return v.value_or(fallback);
+}
+
+const toml::table& section(const Reader& rd, const toml::table& root, const std::string& name, const toml::table& empty) {
+  const toml::node* n = root.get(name);
+  if (!n) return empty;
+  if (!n->as_table()) rd.fail(*n, "'" + name + "' must be a [" + name + "] table");
+  return *n->as_table();
+}
+
+void read_packing(const Reader& rd, const toml::table& t, ShearScene& s) {
+  rd.only_keys(t, "packing", {"d50", "d10", "size", "sparse_solid_fraction", "expected_solid_fraction", "seed"});
+  const double d50 = rd.required(t, "d50", "packing"), d10 = rd.required(t, "d10", "packing");
+  if (!(d10 > 0 && d10 < d50)) rd.fail(*t.get("d10"), "impossible grain sizes: need 0 < d10 < d50", "the paper's sand: d50 = 1.0e-3, d10 = 0.754e-3");
+  s.psd = LogNormalPsd::from_d10(d50, d10);
+  const auto size = rd.vector(t, "size");
+  if (!size) rd.fail(t, "[packing] needs 'size' = [x, y, z] of the compacted assembly (m)");
+  if (!(size->minCoeff() > 0)) rd.fail(*t.get("size"), "size must be positive along x, y and z");
+  s.size = *size;
+  s.sparse_solid_fraction = positive(rd, t, "sparse_solid_fraction", 0.25);
+  if (s.sparse_solid_fraction > 0.3) rd.fail(*t.get("sparse_solid_fraction"), "sparse_solid_fraction must be <= 0.3 (random placement jams above)");
+  s.expected_solid_fraction = positive(rd, t, "expected_solid_fraction", 0.65);
+  if (s.expected_solid_fraction >= 0.75) rd.fail(*t.get("expected_solid_fraction"), "expected_solid_fraction must be below 0.75");
+  const auto seed = rd.number(t, "seed").value_or(1.0);
+  if (seed < 0 || seed != std::floor(seed)) rd.fail(*t.get("seed"), "seed must be a whole number >= 0");
+  s.seed = static_cast<std::uint64_t>(seed);
+}
+
+void read_compaction(const Reader& rd, const toml::table& t, ShearScene& s) {
+  rd.only_keys(t, "compaction", {"mean_stress", "tolerance", "hold_steps", "max_rate", "max_steps"});
+  CompactionSettings& c = s.compaction;
+  c.target_mean_stress = positive(rd, t, "mean_stress", c.target_mean_stress);
+  c.tolerance = positive(rd, t, "tolerance", c.tolerance);
+  c.hold_steps = static_cast<long>(positive(rd, t, "hold_steps", static_cast<double>(c.hold_steps)));
+  c.max_rate = positive(rd, t, "max_rate", c.max_rate);
+  c.max_steps = static_cast<long>(positive(rd, t, "max_steps", static_cast<double>(c.max_steps)));
+}
+
+void read_shear(const Reader& rd, const toml::table& t, ShearScene& s) {
+  rd.only_keys(t, "shear", {"vertical_stress", "inertial_number", "strain", "platen_thickness", "snapshot_every", "ramp_strain", "servo_gain",
+                            "settle_hold"});
+  ShearSettings& sh = s.shear;
+  sh.vertical_stress = positive(rd, t, "vertical_stress", s.compaction.target_mean_stress);
+  s.inertial_number = positive(rd, t, "inertial_number", 1e-3);
+  s.final_strain = positive(rd, t, "strain", 0.2);
+  s.snapshot_every = positive(rd, t, "snapshot_every", 0.02);
+  sh.platen_thickness = positive(rd, t, "platen_thickness", 2 * s.psd.d50);
+  if (sh.platen_thickness > 0.25 * s.size[1]) rd.fail(t, "platen_thickness must be at most a quarter of the height");
+  sh.ramp_strain = rd.number(t, "ramp_strain").value_or(sh.ramp_strain);
+  if (sh.ramp_strain < 0) rd.fail(*t.get("ramp_strain"), "ramp_strain must be >= 0");
+  sh.servo_gain = positive(rd, t, "servo_gain", sh.servo_gain);
+  if (sh.servo_gain >= 1) rd.fail(*t.get("servo_gain"), "servo_gain must be in (0, 1)");
+  s.settle_hold = static_cast<long>(positive(rd, t, "settle_hold", static_cast<double>(s.settle_hold)));
+  // I = γ̇ d √(ρ/p)  =>  γ̇ = I / (d50 √(ρ/σ_yy))
+  sh.shear_rate = s.inertial_number / (s.psd.d50 * std::sqrt(s.material.density / sh.vertical_stress));
+}
+
+}  // namespace
+
+PeriodicBox ShearScene::sparse_cell() const {
+  PeriodicBox b;
+  b.hi = size * std::cbrt(expected_solid_fraction / sparse_solid_fraction);
+  b.periodic = {true, true, true};
+  return b;
+}
+
+ShearScene load_shear_scene(const std::filesystem::path& path, const std::vector<std::string>& overrides) {
+  const Reader rd{path.string()};
+  const toml::table root = scene_toml::parse_with_overrides(path, overrides);
+  rd.only_keys(root, "top level", {"material", "packing", "compaction", "shear", "run"});
+  ShearScene s;
+  s.source = path.string();
+  s.settings.safety = 0.3;
+  s.settings.record_contacts = false;  // thousands of grains: per-pair records are not wanted
+  const toml::table empty;
+  const toml::node* m = root.get("material");
+  if (!m || !m->as_table()) throw InputError(path.string(), m ? static_cast<long>(m->source().begin.line) : 0, "the scene needs one [material] table",
+                                             "name, shear_modulus or young, poisson, density, friction, damping");
+  s.material = scene_toml::read_material(rd, *m->as_table());
+  const toml::node* pk = root.get("packing");
+  if (!pk || !pk->as_table()) throw InputError(path.string(), 0, "the scene needs a [packing] table", "d50, d10, size = [x, y, z]");
+  read_packing(rd, *pk->as_table(), s);
+  read_compaction(rd, section(rd, root, "compaction", empty), s);
+  read_shear(rd, section(rd, root, "shear", empty), s);
+  const toml::table& run = section(rd, root, "run", empty);
+  std::set<std::string> keys = scene_toml::kSettingsKeys;
+  keys.insert({"history_every", "checkpoint_every"});
+  rd.only_keys(run, "run", keys);
+  scene_toml::read_settings(rd, run, s.settings);
+  s.history_every = static_cast<long>(rd.number(run, "history_every").value_or(0.0));
+  s.checkpoint_every = static_cast<long>(rd.number(run, "checkpoint_every").value_or(0.0));
+  if (s.history_every < 0 || s.checkpoint_every < 0) rd.fail(run, "history_every and checkpoint_every must be >= 0");
+  return s;
+}
+
+}  // namespace shearperm::dem

@@ -1,0 +1,50 @@
+#pragma once
+// Scenes of the simple shear test (`shearperm shear`, TOML, SI units). Keys:
+//   [material]   name, young | shear_modulus, poisson, density, friction, restitution | damping
+//                (the grains; compaction runs with friction 0, the shear with this friction)
+//   [packing]    d50, d10 (by volume), size = [x, y, z] of the compacted assembly (y the height),
+//                sparse_solid_fraction (0.25), expected_solid_fraction (0.65: sizes the sparse cell), seed
+//   [compaction] mean_stress (416e3), tolerance (0.02), hold_steps (2000), max_rate (200 1/s), max_steps
+//   [shear]      vertical_stress (= mean_stress), inertial_number (1e-3), strain (0.2), platen_thickness
+//                (2 d50), snapshot_every (0.02), ramp_strain (0.002), servo_gain (0.2), settle_hold (500)
+//   [run]        dt, safety (0.3), tangential, mass_damping, skin, damping_components, damping_mass,
+//                history_every (steps; 0: every 0.1% strain), checkpoint_every (steps; 0: every 1% strain)
+// The shear rate follows from the inertial number I = γ̇ d50 √(ρ/σ_yy) (GDR MiDi 2004; I <= 1e-3
+// is quasi-static).
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "core/grain_size.hpp"
+#include "dem/packing.hpp"
+#include "dem/simple_shear.hpp"
+
+namespace shearperm::dem {
+
+struct ShearScene {
+  Material material;
+  LogNormalPsd psd;
+  Vec3 size = Vec3::Zero();  // m
+  double sparse_solid_fraction = 0.25, expected_solid_fraction = 0.65;
+  std::uint64_t seed = 1;
+  CompactionSettings compaction;
+  ShearSettings shear;  // shear_rate from the inertial number
+  double inertial_number = 1e-3;
+  double final_strain = 0.2, snapshot_every = 0.02;
+  long settle_hold = 500;
+  Settings settings;
+  long history_every = 0, checkpoint_every = 0;  // steps (0: by strain, see above)
+  std::string source;
+
+  /// The sparse cell: `size` scaled so that the grains at expected_solid_fraction fill it.
+  PeriodicBox sparse_cell() const;
+};
+
+/// Throws shearperm::InputError "FILE:LINE: problem; hint" for a TOML error, an unknown section or
+/// key, a missing key, an impossible PSD (d10 >= d50 or <= 0), a stress <= 0, a non-positive size,
+/// inertial number, strain or snapshot interval, a platen thickness over a quarter of the height,
+/// and a malformed --set override.
+ShearScene load_shear_scene(const std::filesystem::path& path, const std::vector<std::string>& overrides);
+
+}  // namespace shearperm::dem
