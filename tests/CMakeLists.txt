@@ -19,12 +19,12 @@ gtest_discover_tests(test_lbm TEST_FILTER -*Slow* PROPERTIES LABELS unit DISCOVE
 gtest_discover_tests(test_lbm TEST_FILTER *Slow* TEST_SUFFIX .slow PROPERTIES LABELS slow TIMEOUT 3600 DISCOVERY_TIMEOUT 60)
 
 shearperm_gtest(test_dem LIBS shearperm_dem
-  SOURCES dem/test_chung_ooi.cpp dem/test_conservation.cpp dem/test_reference_cluster.cpp dem/test_rigid_body.cpp dem/test_compaction.cpp)
+  SOURCES dem/test_chung_ooi.cpp dem/test_conservation.cpp dem/test_reference_cluster.cpp dem/test_rigid_body.cpp dem/test_compaction.cpp dem/test_simple_shear.cpp)
 target_compile_definitions(test_dem PRIVATE SHEARPERM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/dem/data")
 
 shearperm_gtest(test_core SOURCES core/test_grain_size.cpp LIBS shearperm_core)
 
-shearperm_gtest(test_micro SOURCES micro/test_micro.cpp LIBS shearperm_micro shearperm_dem)
+shearperm_gtest(test_micro SOURCES micro/test_micro.cpp micro/test_profiles.cpp LIBS shearperm_micro shearperm_dem)
 
 # Python scripts run on the shearperm binary (Debian's python3, see SHEARPERM_PYTHON)
 function(shearperm_script_test name script label timeout)
@@ -35,6 +35,7 @@ endfunction()
 # command line: bad input gets one line, a non-zero exit and no output file
 shearperm_script_test(cli.bad_input cli/test_bad_input.py unit 120)
 shearperm_script_test(cli.dem cli/test_dem_cli.py unit 300)
+shearperm_script_test(cli.shear cli/test_shear_cli.py unit 600)
 # the DEM's Mindlin law against YADE's on the same oblique impacts
 shearperm_script_test(crosscheck.yade_mindlin dem/crosscheck_yade.py crosscheck 300)
 # OpenFOAM simpleFoam on the voxel pore meshes: analytic duct, and the LBM on the same images

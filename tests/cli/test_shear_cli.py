@@ -1,0 +1,135 @@
+"""`shearperm shear` and `shearperm micro` on the command line, on tests/shear/small.toml (~1200 grains,
+sheared to 8%): the compaction reaches a dense isotropic state, the sample dilates and its stress
+ratio peaks above the residual, the servo holds sigma_yy, snapshots and band.json are written; a run
+killed after a checkpoint and continued with --resume writes the same history (wall time aside);
+bad scenes get one line naming the file and line, a non-zero exit and no summary.
+Run by ctest with the shearperm binary as argument."""
+import csv
+import json
+import math
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from cli_checks import one_line_failure  # noqa: E402
+
+binary = sys.argv[1]
+here = os.path.dirname(os.path.abspath(__file__))
+small = os.path.join(here, "..", "shear", "small.toml")
+work = tempfile.mkdtemp(prefix="shearperm-shear-")
+failures = []
+GOOD = open(small).read()
+
+
+def run(*args, **kw):
+    return subprocess.run([binary, *args], capture_output=True, text=True, timeout=600, **kw)
+
+
+def write(name, text):
+    path = os.path.join(work, name)
+    with open(path, "w") as f:
+        f.write(text)
+    return path
+
+
+def expect_failure(label, text, must_mention, extra=()):
+    scene = write(label.replace(" ", "_") + ".toml", text)
+    out = os.path.join(work, "run_" + label.replace(" ", "_"))
+    failures.extend(one_line_failure(label, run("shear", scene, "-o", out, *extra), must_mention))
+    if os.path.exists(os.path.join(out, "summary.json")):
+        failures.append(f"{label}: a summary.json was written")
+
+
+def history(path):
+    with open(path) as f:
+        return list(csv.DictReader(l for l in f if not l.startswith("#")))
+
+
+# bad scenes
+expect_failure("unknown key", GOOD.replace("seed = 3", "seed = 3\nsead = 4"), ".toml:15:")
+expect_failure("impossible psd", GOOD.replace("d10 = 0.754e-3", "d10 = 1.2e-3"), "d10 < d50")
+expect_failure("zero stress", GOOD.replace("mean_stress = 416e3", "mean_stress = 0.0"), "must be positive")
+expect_failure("negative vertical stress", GOOD.replace("inertial_number", "vertical_stress = -1.0\ninertial_number"), "vertical_stress")
+expect_failure("unknown section", GOOD + "\n[output]\nevery = 3\n", "unknown key 'output'")
+expect_failure("no material", GOOD.replace("[material]", "[materials]"), "material")
+expect_failure("syntax error", GOOD.replace("[shear]", "[shear"), ".toml:")
+expect_failure("bad override", GOOD, "--set", extra=("--set", "nodot=3"))
+
+# the small scene
+out = os.path.join(work, "small")
+res = run("shear", small, "-o", out)
+if res.returncode != 0:
+    failures.append(f"small scene failed: {res.stderr}")
+else:
+    s = json.load(open(os.path.join(out, "summary.json")))
+    c, st = s["compaction"], s["strength"]
+    if not (0.33 < c["porosity"] < 0.38 and c["coordination"] > 4.5 and c["stress_anisotropy"] < 0.05):
+        failures.append(f"compaction: porosity {c['porosity']}, coordination {c['coordination']}, anisotropy {c['stress_anisotropy']}")
+    if abs(c["mean_stress"] / 416e3 - 1) > 0.02:
+        failures.append(f"compaction mean stress {c['mean_stress']}")
+    if not st["final_volumetric_strain"] > 0.01:
+        failures.append(f"no dilation: volumetric strain {st['final_volumetric_strain']}")
+    if not (st["peak_stress_ratio"] > 1.1 * st["residual_stress_ratio"] and st["peak_strain"] < 0.06):
+        failures.append(f"no peak: peak {st['peak_stress_ratio']} at {st['peak_strain']}, residual {st['residual_stress_ratio']}")
+    if not (math.tan(math.radians(25)) < st["peak_stress_ratio"] < math.tan(math.radians(40))):
+        failures.append(f"peak friction angle {st['peak_friction_angle_deg']} outside 25-40 deg")
+    if st["servo_max_error_after_1pct"] > 0.02:
+        failures.append(f"servo error {st['servo_max_error_after_1pct']} above 2% after 1% strain")
+    rows = history(os.path.join(out, "history.csv"))
+    porosity = [float(r["porosity"]) for r in rows]
+    if not porosity[-1] > porosity[0] + 0.005:
+        failures.append(f"porosity did not grow: {porosity[0]} -> {porosity[-1]}")
+    for label in ("0.000", "0.020", "0.040", "0.060", "0.080"):
+        for name in (f"strain_{label}.csv", f"strain_{label}.vtp", f"contacts_{label}.csv"):
+            if not os.path.exists(os.path.join(out, "snapshots", name)):
+                failures.append(f"missing snapshot {name}")
+    band = json.load(open(os.path.join(out, "band.json")))
+    if not (s["band"]["strain_to"] > 0.079 and band["platen_faces"][0] < band["centre"] < band["platen_faces"][1] and band["thickness"] > 0):
+        failures.append(f"band.json: {band}")
+    for name in ("profiles.csv", "fabric.csv"):
+        if not os.path.exists(os.path.join(out, name)):
+            failures.append(f"missing {name}")
+    # `shearperm micro` on the run reproduces the band of the shear run
+    res = run("micro", out, "--from", "0.04", "--to", "0.06")
+    if res.returncode != 0 or abs(json.loads(res.stdout)["strain_to"] - 0.06) > 1e-3:
+        failures.append(f"micro --from 0.04 --to 0.06: {res.stderr or res.stdout[:200]}")
+
+# --resume: killed once a checkpoint exists, continued; same history as an uninterrupted run
+env = dict(os.environ, OMP_NUM_THREADS="1")
+short = ("--set", "shear.strain=0.03", "--set", "run.checkpoint_every=3000")
+ref = os.path.join(work, "ref")
+res = run("shear", small, "-o", ref, *short, env=env)
+killed = os.path.join(work, "killed")
+proc = subprocess.Popen([binary, "shear", small, "-o", killed, *short], env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+deadline = time.time() + 300
+while time.time() < deadline and not os.path.exists(os.path.join(killed, "checkpoint.bin")) and proc.poll() is None:
+    time.sleep(0.01)
+time.sleep(0.5)  # let it run on past the checkpoint
+proc.send_signal(signal.SIGKILL)
+proc.wait()
+if res.returncode != 0 or not os.path.exists(os.path.join(killed, "checkpoint.bin")):
+    failures.append(f"resume test: reference run rc {res.returncode}, checkpoint present {os.path.exists(os.path.join(killed, 'checkpoint.bin'))}")
+else:
+    res = run("shear", small, "-o", killed, *short, "--resume", env=env)
+    if res.returncode != 0:
+        failures.append(f"--resume failed: {res.stderr}")
+    else:
+        a, b = history(os.path.join(ref, "history.csv")), history(os.path.join(killed, "history.csv"))
+        strip = lambda rows: [{k: v for k, v in r.items() if k != "wall_s"} for r in rows]
+        if strip(a) != strip(b):
+            failures.append(f"resumed history differs ({len(a)} vs {len(b)} rows)")
+        if open(os.path.join(ref, "snapshots", "strain_0.020.csv")).read() != open(os.path.join(killed, "snapshots", "strain_0.020.csv")).read():
+            failures.append("resumed snapshot at 2% differs")
+        if os.path.exists(os.path.join(killed, "checkpoint.bin")):
+            failures.append("checkpoint left after the run completed")
+
+shutil.rmtree(work, ignore_errors=True)
+if failures:
+    print("\n".join(failures))
+    sys.exit(1)
+print("shear CLI: all checks passed")
