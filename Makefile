@@ -31,6 +31,7 @@ bench: build
 	bash bench/run_palabos_bench.sh $(BUILD)
 	bash bench/run_foam_bench.sh $(BUILD)
 	bash bench/run_dem_bench.sh $(BUILD)
+	bash bench/run_shear_bench.sh $(BUILD)
 
 clean:
 	rm -rf $(BUILD)

@@ -18,3 +18,7 @@ if(PALABOS_INCLUDE_DIR AND PALABOS_LIBRARY AND TINYXML_LIBRARY AND MPI_CXX_FOUND
   target_compile_options(palabos_perm PRIVATE -w)  # third-party headers
   target_link_libraries(palabos_perm PRIVATE shearperm_lbm shearperm_voxel ${PALABOS_LIBRARY} ${TINYXML_LIBRARY} MPI::MPI_CXX)
 endif()
+
+# per-step cost of the shear phase at any size (bench/run_shear_bench.sh: default scene, paper projection)
+add_executable(bench_shear bench_shear.cpp)
+target_link_libraries(bench_shear PRIVATE shearperm_dem OpenMP::OpenMP_CXX)

@@ -36,6 +36,8 @@ endfunction()
 shearperm_script_test(cli.bad_input cli/test_bad_input.py unit 120)
 shearperm_script_test(cli.dem cli/test_dem_cli.py unit 300)
 shearperm_script_test(cli.shear cli/test_shear_cli.py unit 600)
+# quasi-static: halving the inertial number leaves the stress ratio unchanged (two runs of the small scene)
+shearperm_script_test(shear.inertial_number shear/check_inertial_number.py slow 3600)
 # the DEM's Mindlin law against YADE's on the same oblique impacts
 shearperm_script_test(crosscheck.yade_mindlin dem/crosscheck_yade.py crosscheck 300)
 # OpenFOAM simpleFoam on the voxel pore meshes: analytic duct, and the LBM on the same images

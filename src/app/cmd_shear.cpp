@@ -238,7 +238,8 @@ Subcommand add_shear(CLI::App& root, const GlobalOptions& global) {
     } else {
       const bool settled = sh.settle(sc.compaction.tolerance, sc.settle_hold, 50 * sc.settle_hold + 100000);
       if (!settled) throw RuntimeError(sc.source + ": the vertical servo did not settle the platen; lower shear.servo_gain");
-      history = meta + history_header() + history_row(sh, measure(sh), 0.0);
+      IntervalMean start_row;
+      history = meta + history_header() + history_row(sh, start_row, 0.0);
       write_snapshot(run, sh, 0.0, sc.psd.d50);
       state.next_snapshot = 1;
     }
@@ -246,6 +247,11 @@ Subcommand add_shear(CLI::App& root, const GlobalOptions& global) {
     const long first_step = sh.world().steps();
     const auto wall = [&] { return state.wall_before + seconds_since(start); };
     const auto label = [&](std::int64_t k) { return static_cast<double>(k) * sc.snapshot_every; };
+    // rows are means over their interval (IntervalMean); checkpoints follow a row, so that no
+    // partial interval needs saving
+    const long sample_every = std::max(1L, history_every / 10);
+    IntervalMean interval;
+    long last_checkpoint = sh.shear_steps();
     while (sh.strain() < sc.final_strain) {
       sh.step();
       const long step = sh.shear_steps();
@@ -256,15 +262,19 @@ Subcommand add_shear(CLI::App& root, const GlobalOptions& global) {
           throw RuntimeError(sc.source + ": " + e.what());
         }
       }
+      interval.add_platen(sh.platen_normal_stress(), sh.platen_shear_stress());
+      if (step % sample_every == 0) interval.add(measure(sh));
       const bool snapshot = sh.strain() >= label(state.next_snapshot) - 1e-12 && label(state.next_snapshot) <= sc.final_strain + 1e-12;
-      if (step % history_every == 0 || snapshot || sh.strain() >= sc.final_strain) history += history_row(sh, measure(sh), wall());
+      const bool row = step % history_every == 0 || snapshot || sh.strain() >= sc.final_strain;
+      if (row) history += history_row(sh, interval, wall());
       if (snapshot) write_snapshot(run, sh, label(state.next_snapshot++), sc.psd.d50);
-      if (step % checkpoint_every == 0 && sh.strain() < sc.final_strain) {
+      if (row && step - last_checkpoint >= checkpoint_every && sh.strain() < sc.final_strain) {
         write_file_atomic(history_path, [&](std::ostream& os) { os << history; });
         Checkpoint c = state;
         c.history_bytes = history.size();
         c.wall_before = wall();
         save_checkpoint(checkpoint, sh, print, c);
+        last_checkpoint = step;
       }
       if (step % 500 == 0)
         progress("shear: strain " + std::to_string(sh.strain()).substr(0, 6) + " of " + std::to_string(sc.final_strain).substr(0, 5) + ", step " +

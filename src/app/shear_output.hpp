@@ -23,9 +23,21 @@ struct ShearMeasures {
 
 ShearMeasures measure(const dem::SimpleShear& shear);
 
-/// The history.csv header and one row.
+/// Means over one history interval: the platen's stresses every step, the measures every few
+/// steps. A row of instants would alias the sample's elastic ringing (slip events in the band set
+/// off vertical oscillations of a few 1e-4 s that move the Eq. 3 σ_yy by ±30% late in a run).
+struct IntervalMean {
+  ShearMeasures sum;
+  double platen_normal = 0, platen_shear = 0;
+  long samples = 0, platen_samples = 0;
+  void add(const ShearMeasures& m);
+  void add_platen(double normal, double shear);
+  ShearMeasures mean() const;
+};
+
+/// The history.csv header and one row (the means of `interval`; emptied after).
 std::string history_header();
-std::string history_row(const dem::SimpleShear& shear, const ShearMeasures& m, double wall_s);
+std::string history_row(const dem::SimpleShear& shear, IntervalMean& interval, double wall_s);
 
 /// RUN/snapshots/strain_S.csv, strain_S.vtp and contacts_S.csv (S with three decimals), written
 /// atomically. `d50` goes into the metadata for the micro stage.
