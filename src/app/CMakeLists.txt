@@ -10,5 +10,6 @@ add_executable(shearperm
   cmd_foam.cpp
   cmd_shear.cpp
   cmd_micro.cpp
-  shear_output.cpp)
+  shear_output.cpp
+  checkpoint_file.cpp)
 target_link_libraries(shearperm PRIVATE shearperm_voxel shearperm_lbm shearperm_dem shearperm_micro shearperm_foam shearperm_core CLI11::CLI11 OpenMP::OpenMP_CXX)

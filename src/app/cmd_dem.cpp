@@ -15,7 +15,6 @@
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "dem/scene.hpp"
-#include "core/hash.hpp"
 
 namespace shearperm::app {
 namespace {
@@ -50,45 +49,20 @@ std::string history_row(const dem::World& w) {
   return line;
 }
 
-/// The scene text and overrides: a checkpoint is only continued by the run that wrote it.
-std::uint64_t scene_fingerprint(const DemOptions& o, int threads) {
-  std::ifstream in(o.scene, std::ios::binary);
-  std::stringstream text;
-  text << in.rdbuf();
-  std::string all = text.str();
-  for (const auto& s : o.overrides) all += "\n--set " + s;
-  all += "\nthreads " + std::to_string(threads);
-  return fnv1a(all.data(), all.size());
-}
-
 void save_checkpoint(const fs::path& path, const dem::World& w, std::uint64_t fingerprint, std::uint64_t history_bytes) {
-  write_file_atomic(
-      path,
-      [&](std::ostream& os) {
-        os.write("SPDEMCK1", 8);
-        os.write(reinterpret_cast<const char*>(&fingerprint), sizeof fingerprint);
-        os.write(reinterpret_cast<const char*>(&history_bytes), sizeof history_bytes);
-        w.save(os);
-      },
-      true);
+  write_checkpoint(path, "SPDEMCK1", fingerprint, [&](std::ostream& os) {
+    os.write(reinterpret_cast<const char*>(&history_bytes), sizeof history_bytes);
+    w.save(os);
+  });
 }
 
 /// Restores `w` from the checkpoint; returns the length of history.csv it was written with.
 std::uint64_t load_checkpoint(const fs::path& path, dem::World& w, std::uint64_t fingerprint) {
-  std::ifstream is(path, std::ios::binary);
-  char magic[8];
-  std::uint64_t stored = 0, history_bytes = 0;
-  if (!is.read(magic, 8) || std::string(magic, 8) != "SPDEMCK1" || !is.read(reinterpret_cast<char*>(&stored), sizeof stored) ||
-      !is.read(reinterpret_cast<char*>(&history_bytes), sizeof history_bytes))
-    throw InputError(path.string(), 0, "not a shearperm DEM checkpoint", "delete it to start afresh");
-  if (stored != fingerprint)
-    throw InputError(path.string(), 0, "the checkpoint was written for another scene, --set or thread count",
-                     "run with the same scene and options, or delete the checkpoint to start afresh");
-  try {
+  std::uint64_t history_bytes = 0;
+  read_checkpoint(path, "SPDEMCK1", fingerprint, [&](std::istream& is) {
+    if (!is.read(reinterpret_cast<char*>(&history_bytes), sizeof history_bytes)) throw std::runtime_error("checkpoint truncated");
     w.load(is);
-  } catch (const std::runtime_error& e) {
-    throw InputError(path.string(), 0, e.what(), "delete it to start afresh");
-  }
+  });
   return history_bytes;
 }
 
@@ -150,7 +124,7 @@ Subcommand add_dem(CLI::App& root, const GlobalOptions& global) {
     const long history_every = scene.history_every > 0 ? scene.history_every : std::max(1L, total / 1000);
     const long checkpoint_every = scene.checkpoint_every > 0 ? scene.checkpoint_every : std::max(1L, total / 20);
     const fs::path history_path = run_dir / "history.csv", checkpoint_path = run_dir / "checkpoint.bin";
-    const std::uint64_t fingerprint = scene_fingerprint(*opt, omp_get_max_threads());
+    const std::uint64_t fingerprint = run_fingerprint(opt->scene, opt->overrides, omp_get_max_threads());
 
     std::string history = "step,time,kinetic,elastic,friction,viscous,mass_damping,external_work,balance,contacts\n";
     if (opt->resume && fs::exists(checkpoint_path)) {

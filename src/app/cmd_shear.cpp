@@ -18,7 +18,6 @@
 #include "core/atomic_file.hpp"
 #include "core/csv_table.hpp"
 #include "core/error.hpp"
-#include "core/hash.hpp"
 #include "dem/shear_scene.hpp"
 #include "shear_output.hpp"
 
@@ -32,17 +31,6 @@ struct ShearOptions {
   std::vector<std::string> overrides;
   bool resume = false;
 };
-
-/// Scene text, overrides and thread count: a checkpoint is only continued by the run that wrote it.
-std::uint64_t fingerprint(const ShearOptions& o, int threads) {
-  std::ifstream in(o.scene, std::ios::binary);
-  std::stringstream text;
-  text << in.rdbuf();
-  std::string all = text.str();
-  for (const auto& s : o.overrides) all += "\n--set " + s;
-  all += "\nthreads " + std::to_string(threads);
-  return fnv1a(all.data(), all.size());
-}
 
 struct Progress {
   bool on = false;
@@ -119,33 +107,18 @@ struct Checkpoint {
 };
 
 void save_checkpoint(const fs::path& path, const dem::SimpleShear& sh, std::uint64_t print, const Checkpoint& c) {
-  write_file_atomic(
-      path,
-      [&](std::ostream& os) {
-        os.write("SPSHEAR1", 8);
-        os.write(reinterpret_cast<const char*>(&print), sizeof print);
-        os.write(reinterpret_cast<const char*>(&c), sizeof c);
-        sh.save(os);
-      },
-      true);
+  write_checkpoint(path, "SPSHEAR1", print, [&](std::ostream& os) {
+    os.write(reinterpret_cast<const char*>(&c), sizeof c);
+    sh.save(os);
+  });
 }
 
 Checkpoint load_checkpoint(const fs::path& path, dem::SimpleShear& sh, std::uint64_t print) {
-  std::ifstream is(path, std::ios::binary);
-  char magic[8];
-  std::uint64_t stored = 0;
   Checkpoint c;
-  if (!is.read(magic, 8) || std::string(magic, 8) != "SPSHEAR1" || !is.read(reinterpret_cast<char*>(&stored), sizeof stored) ||
-      !is.read(reinterpret_cast<char*>(&c), sizeof c))
-    throw InputError(path.string(), 0, "not a shearperm shear checkpoint", "delete it to start afresh");
-  if (stored != print)
-    throw InputError(path.string(), 0, "the checkpoint was written for another scene, --set or thread count",
-                     "run with the same scene and options, or delete the checkpoint to start afresh");
-  try {
+  read_checkpoint(path, "SPSHEAR1", print, [&](std::istream& is) {
+    if (!is.read(reinterpret_cast<char*>(&c), sizeof c)) throw std::runtime_error("checkpoint truncated");
     sh.load(is);
-  } catch (const std::runtime_error& e) {
-    throw InputError(path.string(), 0, e.what(), "delete it to start afresh");
-  }
+  });
   return c;
 }
 
@@ -198,7 +171,7 @@ Subcommand add_shear(CLI::App& root, const GlobalOptions& global) {
     fs::create_directories(run, ec);
     if (ec) throw InputError(run.string(), 0, "cannot create the run directory: " + ec.message(), "choose a writable -o");
     const Progress progress{!global.quiet && ::isatty(STDERR_FILENO) == 1};
-    const std::uint64_t print = fingerprint(*opt, omp_get_max_threads());
+    const std::uint64_t print = run_fingerprint(opt->scene, opt->overrides, omp_get_max_threads());
     const fs::path checkpoint = run / "checkpoint.bin", history_path = run / "history.csv";
     const bool resuming = opt->resume && fs::exists(checkpoint);
 

@@ -1,7 +1,10 @@
 #pragma once
 // Shared pieces of the subcommands: registration, option parsing helpers, JSON output, error policy.
 #include <filesystem>
+#include <cstdint>
 #include <functional>
+#include <iosfwd>
+#include <vector>
 #include <memory>
 #include <string>
 
@@ -63,6 +66,16 @@ PackingFrame resolve_frame(const voxel::Packing& packing, const std::string& pac
 
 /// Prints `result` on stdout and, when `out_path` is not empty, writes it there atomically.
 void emit_json(const nlohmann::json& result, const std::string& out_path);
+
+/// A run's identity for its checkpoints: the scene text, the overrides and the thread count.
+std::uint64_t run_fingerprint(const std::string& scene, const std::vector<std::string>& overrides, int threads);
+/// Writes `magic` (8 bytes), the fingerprint, then `body`, atomically and synced.
+void write_checkpoint(const std::filesystem::path& path, const std::string& magic, std::uint64_t fingerprint,
+                      const std::function<void(std::ostream&)>& body);
+/// Checks the magic and the fingerprint, then lets `body` read the rest. Throws InputError naming
+/// the file for another kind of file, another run, or a truncated one (body's runtime_error).
+void read_checkpoint(const std::filesystem::path& path, const std::string& magic, std::uint64_t fingerprint,
+                     const std::function<void(std::istream&)>& body);
 
 /// Seconds since `start` (steady clock).
 double seconds_since(std::chrono::steady_clock::time_point start);

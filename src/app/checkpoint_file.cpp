@@ -1,0 +1,52 @@
+// Checkpoint files of the long-running subcommands (dem, shear): an 8-byte magic, the run's
+// fingerprint, then the subcommand's own state; written atomically and fsynced.
+#include <fstream>
+#include <sstream>
+
+#include "common.hpp"
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
+#include "core/hash.hpp"
+
+namespace shearperm::app {
+
+std::uint64_t run_fingerprint(const std::string& scene, const std::vector<std::string>& overrides, int threads) {
+  std::ifstream in(scene, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string all = text.str();
+  for (const auto& s : overrides) all += "\n--set " + s;
+  all += "\nthreads " + std::to_string(threads);
+  return fnv1a(all.data(), all.size());
+}
+
+void write_checkpoint(const std::filesystem::path& path, const std::string& magic, std::uint64_t fingerprint,
+                      const std::function<void(std::ostream&)>& body) {
+  write_file_atomic(
+      path,
+      [&](std::ostream& os) {
+        os.write(magic.data(), 8);
+        os.write(reinterpret_cast<const char*>(&fingerprint), sizeof fingerprint);
+        body(os);
+      },
+      true);
+}
+
+void read_checkpoint(const std::filesystem::path& path, const std::string& magic, std::uint64_t fingerprint,
+                     const std::function<void(std::istream&)>& body) {
+  std::ifstream is(path, std::ios::binary);
+  char stored_magic[8];
+  std::uint64_t stored = 0;
+  if (!is.read(stored_magic, 8) || std::string(stored_magic, 8) != magic || !is.read(reinterpret_cast<char*>(&stored), sizeof stored))
+    throw InputError(path.string(), 0, "not a checkpoint of this subcommand", "delete it to start afresh");
+  if (stored != fingerprint)
+    throw InputError(path.string(), 0, "the checkpoint was written for another scene, --set or thread count",
+                     "run with the same scene and options, or delete the checkpoint to start afresh");
+  try {
+    body(is);
+  } catch (const std::runtime_error& e) {
+    throw InputError(path.string(), 0, e.what(), "delete it to start afresh");
+  }
+}
+
+}  // namespace shearperm::app
