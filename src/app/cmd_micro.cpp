@@ -35,7 +35,9 @@ struct Snapshot {
 Snapshot read_snapshot(const fs::path& run, double label) {
   const fs::path path = snapshot_path(run, "strain", label, "csv");
   if (!fs::exists(path)) throw InputError(path.string(), 0, "no snapshot at this strain", "shear further or choose --from/--to among the snapshots");
-  Snapshot s{read_csv_table(path), read_csv_table(snapshot_path(run, "contacts", label, "csv"))};
+  Snapshot s;
+  s.grains = read_csv_table(path);
+  s.contacts = read_csv_table(snapshot_path(run, "contacts", label, "csv"));
   s.strain = s.grains.number("strain"), s.bottom = s.grains.number("bottom_face"), s.top = s.grains.number("top_face");
   s.d50 = s.grains.number("d50"), s.stress = s.grains.number("vertical_stress");
   const auto b = parse_double_list<6>(s.grains.metadata.at("box"), ',', SourcePos{path.string(), 0}, "box");
