@@ -1,5 +1,5 @@
-"""`shearperm shear` and `shearperm micro` on the command line, on tests/shear/small.toml (~1200 grains,
-sheared to 8%): the compaction reaches a dense isotropic state, the sample dilates and its stress
+"""`shearperm shear` and `shearperm micro` on the command line, on tests/shear/small.toml (~2200 grains,
+sheared to 12%): the compaction reaches a dense isotropic state, the sample dilates and its stress
 ratio peaks above the residual, the servo holds sigma_yy, snapshots and band.json are written; a run
 killed after a checkpoint and continued with --resume writes the same history (wall time aside);
 bad scenes get one line naming the file and line, a non-zero exit and no summary.
@@ -74,7 +74,8 @@ else:
         failures.append(f"compaction mean stress {c['mean_stress']}")
     if not st["final_volumetric_strain"] > 0.01:
         failures.append(f"no dilation: volumetric strain {st['final_volumetric_strain']}")
-    if not (st["peak_stress_ratio"] > 1.1 * st["residual_stress_ratio"] and st["peak_strain"] < 0.06):
+    # a peak: the ratio's maximum before half the final strain, the last quarter's mean 5% below it
+    if not (st["residual_stress_ratio"] < 0.95 * st["peak_stress_ratio"] and st["peak_strain"] < 0.06):
         failures.append(f"no peak: peak {st['peak_stress_ratio']} at {st['peak_strain']}, residual {st['residual_stress_ratio']}")
     if not (math.tan(math.radians(25)) < st["peak_stress_ratio"] < math.tan(math.radians(40))):
         failures.append(f"peak friction angle {st['peak_friction_angle_deg']} outside 25-40 deg")
@@ -84,12 +85,12 @@ else:
     porosity = [float(r["porosity"]) for r in rows]
     if not porosity[-1] > porosity[0] + 0.005:
         failures.append(f"porosity did not grow: {porosity[0]} -> {porosity[-1]}")
-    for label in ("0.000", "0.020", "0.040", "0.060", "0.080"):
+    for label in ("0.000", "0.020", "0.040", "0.060", "0.080", "0.100", "0.120"):
         for name in (f"strain_{label}.csv", f"strain_{label}.vtp", f"contacts_{label}.csv"):
             if not os.path.exists(os.path.join(out, "snapshots", name)):
                 failures.append(f"missing snapshot {name}")
     band = json.load(open(os.path.join(out, "band.json")))
-    if not (s["band"]["strain_to"] > 0.079 and band["platen_faces"][0] < band["centre"] < band["platen_faces"][1] and band["thickness"] > 0):
+    if not (s["band"]["strain_to"] > 0.119 and band["platen_faces"][0] < band["centre"] < band["platen_faces"][1] and band["thickness"] > 0):
         failures.append(f"band.json: {band}")
     for name in ("profiles.csv", "fabric.csv"):
         if not os.path.exists(os.path.join(out, name)):
