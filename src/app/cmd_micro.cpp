@@ -100,6 +100,8 @@ double zone_mean(const micro::Slabs& slabs, const std::vector<double>& v, const 
 std::pair<double, double> window(const fs::path& run, const MicroOptions& o) {
   if (fs::exists(snapshot_path(run, "strain", o.to, "csv")) && fs::exists(snapshot_path(run, "strain", o.from, "csv"))) return {o.from, o.to};
   std::vector<double> labels;
+  if (!fs::is_directory(run / "snapshots"))
+    throw InputError((run / "snapshots").string(), 0, "no snapshots directory", "give the run directory of `shearperm shear`");
   for (const auto& e : fs::directory_iterator(run / "snapshots")) {
     const std::string name = e.path().filename().string();
     if (name.rfind("strain_", 0) == 0 && e.path().extension() == ".csv") labels.push_back(std::stod(name.substr(7, name.size() - 11)));

@@ -60,6 +60,8 @@ expect_failure("no material", GOOD.replace("[material]", "[materials]"), "materi
 expect_failure("syntax error", GOOD.replace("[shear]", "[shear"), ".toml:")
 expect_failure("bad override", GOOD, "--set", extra=("--set", "nodot=3"))
 
+failures.extend(one_line_failure("micro without snapshots", run("micro", work), "snapshots"))
+
 # the small scene
 out = os.path.join(work, "small")
 res = run("shear", small, "-o", out)
