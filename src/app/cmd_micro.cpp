@@ -28,6 +28,8 @@ namespace fs = std::filesystem;
 
 struct Snapshot {
   CsvTable grains, contacts;
+  std::vector<Eigen::Vector3d> position;  // per grain, from the x, y, z columns
+  std::vector<double> radius, rotation_z, platen;
   double strain = 0, bottom = 0, top = 0, d50 = 0, stress = 0;
   PeriodicBox box;
 };
@@ -43,11 +45,10 @@ Snapshot read_snapshot(const fs::path& run, double label) {
   const auto b = parse_double_list<6>(s.grains.metadata.at("box"), ',', SourcePos{path.string(), 0}, "box");
   s.box.lo = Eigen::Vector3d(b[0], b[1], b[2]), s.box.hi = Eigen::Vector3d(b[3], b[4], b[5]);
   s.box.periodic = {true, false, true};
+  const auto &x = s.grains.column("x"), &y = s.grains.column("y"), &z = s.grains.column("z");
+  for (std::size_t g = 0; g < s.grains.rows(); ++g) s.position.emplace_back(x[g], y[g], z[g]);
+  s.radius = s.grains.column("r"), s.rotation_z = s.grains.column("rot_z"), s.platen = s.grains.column("platen");
   return s;
-}
-
-Eigen::Vector3d grain_position(const Snapshot& s, std::size_t g) {
-  return {s.grains.column("x")[g], s.grains.column("y")[g], s.grains.column("z")[g]};
 }
 
 struct Contacts {
@@ -58,15 +59,15 @@ struct Contacts {
 /// The snapshot's contacts with the contact point's height (i's centre plus r_i/(r_i + r_j) of the branch).
 Contacts contacts_of(const Snapshot& s) {
   Contacts out;
-  const auto &ci = s.contacts.column("i"), &cj = s.contacts.column("j");
-  const auto& r = s.grains.column("r");
-  const auto& y = s.grains.column("y");
-  for (std::size_t k = 0; k < s.contacts.rows(); ++k) {
+  const CsvTable& c = s.contacts;
+  const auto &ci = c.column("i"), &cj = c.column("j"), &lx = c.column("branch_x"), &ly = c.column("branch_y"), &lz = c.column("branch_z");
+  const auto &fnx = c.column("fn_x"), &fny = c.column("fn_y"), &fnz = c.column("fn_z");
+  const auto &ftx = c.column("ft_x"), &fty = c.column("ft_y"), &ftz = c.column("ft_z");
+  const auto& r = s.radius;
+  for (std::size_t k = 0; k < c.rows(); ++k) {
     const auto i = static_cast<std::size_t>(ci[k]), j = static_cast<std::size_t>(cj[k]);
-    const Eigen::Vector3d l(s.contacts.column("branch_x")[k], s.contacts.column("branch_y")[k], s.contacts.column("branch_z")[k]);
-    const Eigen::Vector3d f(s.contacts.column("fn_x")[k] + s.contacts.column("ft_x")[k], s.contacts.column("fn_y")[k] + s.contacts.column("ft_y")[k],
-                            s.contacts.column("fn_z")[k] + s.contacts.column("ft_z")[k]);
-    out.forces.push_back({{l, f}, y[i] + l[1] * r[i] / (r[i] + r[j])});
+    const Eigen::Vector3d l(lx[k], ly[k], lz[k]), f(fnx[k] + ftx[k], fny[k] + fty[k], fnz[k] + ftz[k]);
+    out.forces.push_back({{l, f}, s.position[i][1] + l[1] * r[i] / (r[i] + r[j])});
     out.normals.push_back(l.normalized());
   }
   return out;
@@ -120,28 +121,28 @@ nlohmann::json analyse_shear_run(const fs::path& run, const MicroOptions& o) {
   micro::Slabs slabs{b.bottom, b.top, std::max(1, static_cast<int>(std::lround((b.top - b.bottom) / (o.slab > 0 ? o.slab : d50))))};
   // free grains: displacement along x (minimum image: far less than a period in one interval) and rotation about z
   std::vector<double> y, dx, dtheta;
-  const auto& platen = b.grains.column("platen");
+  const auto& platen = b.platen;
   double best_rotation = -1;
   std::size_t best = 0;
   for (std::size_t g = 0; g < b.grains.rows(); ++g) {
     if (platen[g] != 0) continue;
-    const Eigen::Vector3d xa = grain_position(a, g), xb = grain_position(b, g);
+    const Eigen::Vector3d &xa = a.position[g], &xb = b.position[g];
     double d = xb[0] - xa[0];
     d -= lx * std::nearbyint(d / lx);
-    y.push_back(0.5 * (xa[1] + xb[1])), dx.push_back(d), dtheta.push_back(b.grains.column("rot_z")[g] - a.grains.column("rot_z")[g]);
+    y.push_back(0.5 * (xa[1] + xb[1])), dx.push_back(d), dtheta.push_back(b.rotation_z[g] - a.rotation_z[g]);
   }
   const std::vector<double> mean_dx = micro::slab_mean(slabs, y, dx), rotation = micro::slab_mean(slabs, y, dtheta);
   const std::vector<double> strain = micro::strain_increment(slabs, mean_dx);
   const micro::Band band = micro::locate_band(slabs, rotation, strain, b.strain - a.strain);
   // the grain that has rotated most (cumulative |θ_z|) inside the band sets the cells' x and z (the paper's Sect. 3.2)
   for (std::size_t g = 0; g < b.grains.rows(); ++g) {
-    const double yg = b.grains.column("y")[g], rot = std::abs(b.grains.column("rot_z")[g]);
+    const double yg = b.position[g][1], rot = std::abs(b.rotation_z[g]);
     if (platen[g] == 0 && yg >= band.lower && yg <= band.upper && rot > best_rotation) best_rotation = rot, best = g;
   }
-  const Eigen::Vector3d hub = grain_position(b, best);
+  const Eigen::Vector3d hub = b.position[best];
   const double cell = o.cell > 0 ? o.cell : 4 * d50;
   std::vector<micro::Sphere> spheres;
-  for (std::size_t g = 0; g < b.grains.rows(); ++g) spheres.push_back({grain_position(b, g), b.grains.column("r")[g]});
+  for (std::size_t g = 0; g < b.grains.rows(); ++g) spheres.push_back({b.position[g], b.radius[g]});
   const std::vector<double> porosity = micro::slab_porosity(spheres, 1, slabs.lo, slabs.hi, slabs.count, area, b.box);
   const Contacts cb = contacts_of(b);
   const std::vector<Eigen::Matrix3d> stress = micro::slab_stress(slabs, cb.forces, area);
@@ -195,7 +196,7 @@ nlohmann::json analyse_shear_run(const fs::path& run, const MicroOptions& o) {
                         {"peak_strain_increment", band.peak_strain_increment},
                         {"mean_strain_increment", b.strain - a.strain},
                         {"centre_height_fraction", (band.centre - b.bottom) / (b.top - b.bottom)},
-                        {"max_rotation_grain", {{"id", best}, {"position", {hub[0], hub[1], hub[2]}}, {"rotation_z", b.grains.column("rot_z")[best]}}},
+                        {"max_rotation_grain", {{"id", best}, {"position", {hub[0], hub[1], hub[2]}}, {"rotation_z", b.rotation_z[best]}}},
                         {"porosity_band", band_porosity},
                         {"porosity_host", host_porosity},
                         {"porosity_difference", band_porosity - host_porosity},

@@ -38,9 +38,7 @@ ShearMeasures measure(const dem::SimpleShear& s) {
   m.mean_stress = micro::mean_stress(m.stress);
   m.stress_ratio = m.stress(1, 1) != 0 ? -m.stress(0, 1) / m.stress(1, 1) : 0.0;
   m.sliding_fraction = forces.empty() ? 0.0 : static_cast<double>(sliding) / static_cast<double>(forces.size());
-  std::size_t free = 0;
-  for (dem::Platen p : s.platens()) free += p == dem::Platen::none;
-  m.coordination = free > 0 ? static_cast<double>(free_ends) / static_cast<double>(free) : 0.0;
+  m.coordination = s.free_grains() > 0 ? static_cast<double>(free_ends) / static_cast<double>(s.free_grains()) : 0.0;
   std::vector<micro::Sphere> spheres;
   const dem::Particles& p = grains;
   for (std::size_t i = 0; i < p.size(); ++i) spheres.push_back({p.position[i], p.radius[i]});

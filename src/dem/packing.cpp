@@ -1,5 +1,7 @@
 #include "dem/packing.hpp"
 
+#include "core/contact_stress.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -52,10 +54,10 @@ Particles sparse_random_packing(const LogNormalPsd& psd, const PeriodicBox& cell
 }
 
 Eigen::Matrix3d world_stress(const World& w) {
-  Eigen::Matrix3d s = Eigen::Matrix3d::Zero();
-  for (const World::Contact& c : w.contacts()) s += c.force_on_j * c.branch.transpose();  // Eq. 3
+  std::vector<BranchForce> forces;
+  for (const World::Contact& c : w.contacts()) forces.push_back({c.branch, c.force_on_j});
   const PeriodicBox& b = w.box();
-  return s / (b.length(0) * b.length(1) * b.length(2));
+  return contact_stress(forces, b.length(0) * b.length(1) * b.length(2));
 }
 
 CompactionResult compact_isotropic(World& w, const CompactionSettings& s) {

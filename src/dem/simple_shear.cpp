@@ -54,6 +54,9 @@ SimpleShear::SimpleShear(const Particles& grains, std::vector<Material> material
       platen_(classify(grains, cell, shear)),
       world_(build_world(grains, std::move(materials), cell, settings, platen_)),
       initial_height_(cell.length(1) - 2 * shear.platen_thickness) {
+  const auto& r = world_.particles().radius;
+  step_cap_ = 0.01 * *std::min_element(r.begin(), r.end());
+  free_grains_ = static_cast<std::size_t>(std::count(platen_.begin(), platen_.end(), Platen::none));
   update_stiffness();
 }
 
@@ -77,9 +80,7 @@ void SimpleShear::update_stiffness() {
 void SimpleShear::apply_servo(double speed_x) {
   if (servo_steps_++ % settings_.stiffness_every == 0) update_stiffness();
   const double dt = world_.dt();
-  double r_min = 1e300;
-  for (double r : world_.particles().radius) r_min = std::min(r_min, r);
-  const double cap = 0.01 * r_min;
+  const double cap = step_cap_;
   const double error = platen_normal_stress() - settings_.vertical_stress;  // > 0: too much load, move up
   // proportional part: a fraction α of the error per step; integral part: the steady speed a
   // dilating sample needs (a proportional servo alone lags a constant dilation rate by

@@ -58,7 +58,7 @@ class SimpleShear {
   double platen_shear_stress() const;
   /// Which platen the particle (original numbering) belongs to.
   Platen platen_of(std::size_t original) const { return platen_[original]; }
-  const std::vector<Platen>& platens() const { return platen_; }
+  std::size_t free_grains() const { return free_grains_; }
   const World& world() const { return world_; }
   World& world() { return world_; }
   const ShearSettings& settings() const { return settings_; }
@@ -77,6 +77,8 @@ class SimpleShear {
   std::vector<Platen> platen_;  // by original index
   World world_;
   double initial_height_ = 0;
+  double step_cap_ = 0;         // largest platen move per step: 1% of the smallest radius
+  std::size_t free_grains_ = 0;  // grains in neither platen
   Vec3 displacement_ = Vec3::Zero();  // of the top platen since the start of shear
   double stiffness_ = 0;              // K, N/m
   double integral_speed_ = 0;         // m/s, the servo's integral term

@@ -83,8 +83,9 @@ TEST(SlabPorosity, SimpleCubicLatticeIsOneMinusPiOverSixInEverySlab) {
     double mean = 0;
     for (double v : phi) mean += v / slabs;
     EXPECT_NEAR(mean, 1 - std::numbers::pi / 6, 1e-12) << slabs;
-    if (slabs == 3)
+    if (slabs == 3) {
       for (double v : phi) EXPECT_NEAR(v, 1 - std::numbers::pi / 6, 1e-12);
+    }
   }
   // quarter layers: a slab from the centre plane out to r/2 holds π r² (r/2) - π (r/2)³/3 per grain
   const auto q = micro::slab_porosity(spheres, 2, 0, box.length(2), 12, area, box);
