@@ -18,6 +18,7 @@
 #include "core/atomic_file.hpp"
 #include "core/csv_table.hpp"
 #include "core/error.hpp"
+#include <fmt/format.h>
 #include "dem/shear_scene.hpp"
 #include "shear_output.hpp"
 
@@ -29,7 +30,7 @@ namespace fs = std::filesystem;
 struct ShearOptions {
   std::string scene, output;
   std::vector<std::string> overrides;
-  bool resume = false;
+  bool resume = false, compaction_only = false;
 };
 
 struct Progress {
@@ -44,24 +45,7 @@ struct Progress {
   }
 };
 
-/// Phase 1-2: sparse random grains compacted without friction to the target mean stress; the
-/// compacted assembly goes to RUN/packing.csv (17 digits: read back bit for bit by --resume).
-nlohmann::json compact(const dem::ShearScene& sc, const fs::path& run_dir, const Progress& progress) {
-  const PeriodicBox cell = sc.sparse_cell();
-  dem::Particles sparse = dem::sparse_random_packing(sc.psd, cell, sc.sparse_solid_fraction, 0, sc.material.density, sc.seed);
-  dem::Material frictionless = sc.material;
-  frictionless.friction = 0;  // the paper's compaction (Sect. 2.1.2, after Thornton 2000)
-  dem::World w(sparse, {frictionless}, {}, cell, sc.settings);
-  dem::CompactionSettings cs = sc.compaction;
-  cs.progress = [&](long step, double sigma) {
-    if (step % 1000 == 0) progress("shear: compaction step " + std::to_string(step) + ", mean stress " + std::to_string(static_cast<int>(sigma)) + " Pa");
-  };
-  const auto start = std::chrono::steady_clock::now();
-  const dem::CompactionResult r = dem::compact_isotropic(w, cs);
-  progress.done();
-  if (!r.reached)
-    throw RuntimeError(sc.source + ": the compaction did not hold the mean stress within " + std::to_string(cs.tolerance) + " after " +
-                       std::to_string(r.steps) + " steps; raise compaction.max_steps or lower compaction.max_rate");
+voxel::Packing packing_of(const dem::World& w) {
   voxel::Packing out;
   const PeriodicBox& b = w.box();
   out.box = voxel::Box{{b.lo[0], b.lo[1], b.lo[2]}, {b.hi[0], b.hi[1], b.hi[2]}};
@@ -71,16 +55,82 @@ nlohmann::json compact(const dem::ShearScene& sc, const fs::path& run_dir, const
     const dem::Vec3& x = w.particles().position[i];
     out.spheres.push_back({x[0], x[1], x[2], w.particles().radius[i]});
   }
-  voxel::write_particles_csv(run_dir / "packing.csv", out);
-  double isotropy = 0;
-  for (int a = 0; a < 3; ++a) isotropy = std::max(isotropy, std::abs(r.stress(a, a) / r.mean_stress - 1));
+  return out;
+}
+
+const char* name_of(dem::TangentialModel m) { return m == dem::TangentialModel::mindlin ? "mindlin" : "thornton-randall"; }
+
+/// Every setting the run uses, resolved (defaults, --set, derived rates, the time step), for the
+/// cross-checking codes (yade_scripts/) and the record.
+nlohmann::json resolved_scene(const dem::ShearScene& sc, const std::vector<std::string>& overrides, double dt) {
+  const dem::Material& m = sc.material;
+  const dem::CompactionSettings& c = sc.compaction;
+  const dem::ShearSettings& sh = sc.shear;
+  const dem::Settings& st = sc.settings;
+  const char* components = st.damping.normal && st.damping.tangential ? "normal+tangential" : st.damping.normal ? "normal" : st.damping.tangential ? "tangential" : "none";
+  return {{"scene", sc.source},
+          {"overrides", overrides},
+          {"threads", omp_get_max_threads()},
+          {"material", {{"name", m.name}, {"shear_modulus", m.shear_modulus}, {"young", 2 * m.shear_modulus * (1 + m.poisson)}, {"poisson", m.poisson},
+                        {"density", m.density}, {"friction", m.friction}, {"damping", m.damping}}},
+          {"packing", {{"d50", sc.psd.d50}, {"d10", sc.psd.quantile_by_volume(0.1)}, {"sigma_ln", sc.psd.sigma_ln}, {"size", {sc.size[0], sc.size[1], sc.size[2]}},
+                       {"sparse_solid_fraction", sc.sparse_solid_fraction}, {"seed", sc.seed}}},
+          {"compaction", {{"mean_stress", c.target_mean_stress}, {"gas_rate", c.gas_rate}, {"quasi_static_from", c.quasi_static_from},
+                          {"inertial_number", sc.compaction_inertial_number}, {"quasi_static_rate", c.quasi_static_rate}, {"gain", c.gain},
+                          {"max_unbalanced", c.max_unbalanced}, {"max_kinetic_to_elastic", c.max_kinetic_to_elastic},
+                          {"stress_tolerance", c.stress_tolerance}, {"measure_every", c.measure_every}, {"max_steps", c.max_steps},
+                          {"hold_steps", c.hold_steps},
+                          {"relaxation", c.relaxation == dem::CompactionSettings::Relaxation::fire ? "fire" : "dynamics"}}},
+          {"shear", {{"vertical_stress", sh.vertical_stress}, {"inertial_number", sc.inertial_number}, {"shear_rate", sh.shear_rate},
+                     {"strain", sc.final_strain}, {"platen_thickness", sh.platen_thickness}, {"snapshot_every", sc.snapshot_every},
+                     {"ramp_strain", sh.ramp_strain}, {"servo_gain", sh.servo_gain}, {"integral_fraction", sh.integral_fraction},
+                     {"stiffness_every", sh.stiffness_every}, {"settle_tolerance", sc.settle_tolerance}, {"settle_hold", sc.settle_hold}}},
+          {"run", {{"dt", dt}, {"safety", st.safety}, {"tangential", name_of(st.tangential)}, {"damping_components", components},
+                   {"damping_mass", st.damping_mass == dem::DampingMass::reduced ? "reduced" : "lighter"}, {"mass_damping", st.mass_damping},
+                   {"skin", st.skin}}}};
+}
+
+/// Phase 1-2: sparse random grains (RUN/sparse.csv) compacted without friction to static
+/// equilibrium at the target stress; the compacted assembly goes to RUN/packing.csv (17 digits:
+/// read back bit for bit by --resume).
+nlohmann::json compact(const dem::ShearScene& sc, const std::vector<std::string>& overrides, const fs::path& run_dir, const Progress& progress) {
+  const PeriodicBox cell = sc.sparse_cell();
+  dem::Particles sparse = dem::sparse_random_packing(sc.psd, cell, sc.sparse_solid_fraction, 0, sc.material.density, sc.seed);
+  dem::Material frictionless = sc.material;
+  frictionless.friction = 0;  // the paper's compaction (Sect. 2.1.2, after Thornton 2000)
+  dem::World w(sparse, {frictionless}, {}, cell, sc.settings);
+  voxel::write_particles_csv(run_dir / "sparse.csv", packing_of(w));
+  write_file_atomic(run_dir / "scene.json", [&](std::ostream& os) { os << resolved_scene(sc, overrides, w.dt()).dump(1) << "\n"; });
+  dem::CompactionSettings cs = sc.compaction;
+  cs.progress = [&](const dem::CompactionSettings::Progress& p) {
+    if (p.step % 1000 == 0)
+      progress(fmt::format("shear: compaction step {} ({}), solid fraction {:.4f}, mean stress {:.0f} Pa, unbalanced {:.1e}", p.step, p.phase,
+                           p.solid_fraction, p.mean_stress, p.unbalanced));
+  };
+  const auto start = std::chrono::steady_clock::now();
+  const dem::CompactionResult r = dem::compact_isotropic(w, cs);
+  progress.done();
+  if (!r.reached)
+    throw RuntimeError(sc.source + fmt::format(": the compaction reached no equilibrium within {} steps (unbalanced force {:.2e}, kinetic/elastic {:.2e}, "
+                                               "largest normal stress error {:.2f}%); raise compaction.max_steps",
+                                               r.steps, r.unbalanced, r.kinetic_to_elastic, 100 * r.largest_stress_deviation));
+  voxel::write_particles_csv(run_dir / "packing.csv", packing_of(w));
+  const PeriodicBox& b = w.box();
   return {{"grains", w.particles().size()},
           {"steps", r.steps},
+          {"phase_steps", {{"gas", r.gas_steps}, {"approach", r.approach_steps}, {"relax", r.relax_steps}}},
+          {"dt", w.dt()},
           {"mean_stress", r.mean_stress},
           {"stress_diagonal", {r.stress(0, 0), r.stress(1, 1), r.stress(2, 2)}},
-          {"stress_anisotropy", isotropy},
+          {"stress_anisotropy", r.largest_stress_deviation},
           {"porosity", 1 - r.solid_fraction},
-          {"coordination", r.coordination},
+          {"coordination", r.network.coordination},
+          {"mechanical_coordination", r.network.mechanical_coordination},
+          {"rattler_fraction", r.network.rattler_fraction},
+          {"unbalanced_force", r.unbalanced},
+          {"kinetic_to_elastic", r.kinetic_to_elastic},
+          {"inertial_number", sc.compaction_inertial_number},
+          {"quasi_static_rate", sc.compaction.quasi_static_rate},
           {"cell", {b.length(0), b.length(1), b.length(2)}},
           {"paper", {{"porosity", 0.337}, {"coordination", 5.52}, {"mean_stress", 416e3}}},
           {"wall_s", seconds_since(start)}};
@@ -162,6 +212,7 @@ Subcommand add_shear(CLI::App& root, const GlobalOptions& global) {
   cmd->add_option("scene", opt->scene, "scene file SCENE.toml")->required()->check(CLI::ExistingFile);
   cmd->add_option("-o,--output", opt->output, "run directory RUN/")->required();
   cmd->add_option("--set", opt->overrides, "override a scene key, e.g. --set shear.strain=0.1");
+  cmd->add_flag("--compaction-only", opt->compaction_only, "stop after the compaction (RUN/sparse.csv, scene.json, compaction.json, packing.csv)");
   cmd->add_flag("--resume", opt->resume, "continue from RUN/checkpoint.bin (same scene, --set and threads): the same history as an uninterrupted run");
   return {cmd, [opt, &global] {
     const auto start = std::chrono::steady_clock::now();
@@ -178,11 +229,16 @@ Subcommand add_shear(CLI::App& root, const GlobalOptions& global) {
     nlohmann::json compaction;
     if (!resuming) {
       try {
-        compaction = compact(sc, run, progress);
+        compaction = compact(sc, opt->overrides, run, progress);
       } catch (const std::invalid_argument& e) {
         throw InputError(sc.source, 0, e.what());
       }
       write_file_atomic(run / "compaction.json", [&](std::ostream& os) { os << compaction.dump(1) << "\n"; });
+      if (opt->compaction_only) {
+        compaction["run"] = run.string();
+        emit_json(compaction, "");
+        return;
+      }
     } else {
       std::ifstream in(run / "compaction.json");
       compaction = nlohmann::json::parse(in, nullptr, false);
@@ -209,7 +265,7 @@ Subcommand add_shear(CLI::App& root, const GlobalOptions& global) {
       if (!in.read(history.data(), static_cast<std::streamsize>(state.history_bytes)))
         throw InputError(history_path.string(), 0, "shorter than the checkpoint recorded", "delete the run directory to start afresh");
     } else {
-      const bool settled = sh.settle(sc.compaction.tolerance, sc.settle_hold, 50 * sc.settle_hold + 100000);
+      const bool settled = sh.settle(sc.settle_tolerance, sc.settle_hold, 50 * sc.settle_hold + 100000);
       if (!settled) throw RuntimeError(sc.source + ": the vertical servo did not settle the platen; lower shear.servo_gain");
       IntervalMean start_row;
       history = meta + history_header() + history_row(sh, start_row, 0.0);

@@ -3,6 +3,7 @@
 add_library(shearperm_dem
   contact_law.cpp
   material.cpp
+  equilibrium.cpp
   packing.cpp
   restitution.cpp
   scene.cpp

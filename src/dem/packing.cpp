@@ -60,31 +60,115 @@ Eigen::Matrix3d world_stress(const World& w) {
   return contact_stress(forces, b.length(0) * b.length(1) * b.length(2));
 }
 
-CompactionResult compact_isotropic(World& w, const CompactionSettings& s) {
-  CompactionResult out;
-  long held = 0;
-  double sigma = 0;
-  const long every = std::max(1L, s.measure_every);
-  for (out.steps = 0; out.steps < s.max_steps && held < s.hold_steps; ++out.steps) {
-    if (out.steps % every == 0) {
-      sigma = world_stress(w).trace() / 3;
-      const double error = std::clamp((s.target_mean_stress - sigma) / s.target_mean_stress, -1.0, 1.0);
-      const double rate = -s.max_rate * error;  // shrink below the target, relax above
-      w.set_box_strain_rate(Vec3(rate, rate, rate));
-      if (s.progress) s.progress(out.steps, sigma);
-      held = std::abs(sigma - s.target_mean_stress) < s.tolerance * s.target_mean_stress ? held + every : 0;
-    }
-    w.step();
-  }
-  w.set_box_strain_rate(Vec3::Zero());
-  out.reached = held >= s.hold_steps;
-  out.stress = world_stress(w);
-  out.mean_stress = out.stress.trace() / 3;
+double unbalanced_force_ratio(const World& w) {
+  const Particles& p = w.particles();
+  std::vector<Vec3> resultants, contact_forces;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.motion[i] == Motion::free && p.body[i] < 0) resultants.push_back(p.force[i]);
+  for (const World::Contact& c : w.contacts()) contact_forces.push_back(c.force_on_j);
+  return unbalanced_force_ratio(resultants, contact_forces);
+}
+
+ContactNetwork contact_network(const World& w) {
+  std::vector<std::pair<int, int>> pairs;
+  for (const World::Contact& c : w.contacts()) pairs.emplace_back(c.i, c.j);
+  return contact_network(w.particles().size(), pairs);
+}
+
+namespace {
+
+double solid_fraction(const World& w) {
   double v = 0;
   for (double r : w.particles().radius) v += 4.0 / 3.0 * std::numbers::pi * r * r * r;
   const PeriodicBox& b = w.box();
-  out.solid_fraction = v / (b.length(0) * b.length(1) * b.length(2));
-  out.coordination = 2.0 * static_cast<double>(w.contacts().size()) / static_cast<double>(w.particles().size());
+  return v / (b.length(0) * b.length(1) * b.length(2));
+}
+
+void check(const World& w, const CompactionSettings& s) {
+  for (int a = 0; a < 3; ++a)
+    if (!w.box().periodic[a]) throw std::invalid_argument("compaction: the cell must be periodic along x, y and z");
+  if (!(s.target_mean_stress > 0 && s.gas_rate > 0 && s.quasi_static_rate > 0 && s.gain > 0))
+    throw std::invalid_argument("compaction: the target stress, the rates and the gain must be positive");
+  if (!(s.quasi_static_from > 0 && s.quasi_static_from < 1)) throw std::invalid_argument("compaction: quasi_static_from must be a solid fraction in (0, 1)");
+  if (!(s.max_unbalanced > 0 && s.max_kinetic_to_elastic > 0 && s.stress_tolerance > 0))
+    throw std::invalid_argument("compaction: the equilibrium tolerances must be positive");
+}
+
+}  // namespace
+
+void fire_step(World& w, FireState& state) {
+  Particles& p = w.particles();
+  const double kinetic_before = w.energy().kinetic;
+  double power = 0, vv = 0, ff = 0;
+  const auto free = [&p](std::size_t i) { return p.motion[i] == Motion::free && p.body[i] < 0; };
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (free(i)) power += p.force[i].dot(p.velocity[i]), vv += p.velocity[i].squaredNorm(), ff += p.force[i].squaredNorm();
+  if (power > 0 && ff > 0) {
+    const double mix = state.alpha * std::sqrt(vv / ff);
+    for (std::size_t i = 0; i < p.size(); ++i)
+      if (free(i)) p.velocity[i] = (1 - state.alpha) * p.velocity[i] + mix * p.force[i];
+    if (++state.downhill_steps > 5) state.alpha *= 0.99;
+  } else {
+    for (std::size_t i = 0; i < p.size(); ++i)
+      if (free(i)) p.velocity[i] = Vec3::Zero(), p.angular_velocity[i] = Vec3::Zero();
+    state = FireState{};
+  }
+  w.add_numerical_dissipation(kinetic_before - w.energy().kinetic);
+}
+
+CompactionResult compact_isotropic(World& w, const CompactionSettings& s) {
+  check(w, s);
+  CompactionResult out;
+  enum class Phase { gas, approach, relax } phase = Phase::gas;
+  const long every = std::max(1L, s.measure_every);
+  bool done = false;
+  long held = 0;  // steps the equilibrium tests have held
+  FireState fire;
+  for (out.steps = 0; out.steps < s.max_steps && !done; ++out.steps) {
+    if (out.steps % every == 0) {
+      const Eigen::Matrix3d sigma = world_stress(w);
+      const double mean = sigma.trace() / 3;
+      CompactionSettings::Progress pr{out.steps, "gas", solid_fraction(w), mean, 0, 0};
+      if (phase == Phase::gas && (pr.solid_fraction >= s.quasi_static_from || mean >= 0.1 * s.target_mean_stress)) phase = Phase::approach;
+      Vec3 rate = Vec3::Constant(-s.gas_rate);
+      double deviation = 0;
+      if (phase != Phase::gas) {
+        for (int a = 0; a < 3; ++a) {
+          const double error = (sigma(a, a) - s.target_mean_stress) / s.target_mean_stress;  // < 0: below the target, shrink
+          rate[a] = std::clamp(s.gain * error, -s.quasi_static_rate, s.quasi_static_rate);
+          deviation = std::max(deviation, std::abs(error));
+        }
+        if (phase == Phase::approach && deviation < s.stress_tolerance) phase = Phase::relax;
+      }
+      if (phase == Phase::relax) {
+        const Energy e = w.energy();
+        pr.unbalanced = unbalanced_force_ratio(w);
+        pr.kinetic_to_elastic = e.elastic > 0 ? e.kinetic / e.elastic : 1e300;
+        const bool still = deviation < s.stress_tolerance && pr.unbalanced < s.max_unbalanced && pr.kinetic_to_elastic < s.max_kinetic_to_elastic;
+        // the tests must keep holding for hold_steps of plain dynamics (no FIRE): a state FIRE has
+        // just quenched is not yet known to be static
+        held = still ? held + (held == 0 ? 1 : every) : 0;
+        done = still && held > s.hold_steps;
+      }
+      pr.phase = phase == Phase::gas ? "gas" : phase == Phase::approach ? "approach" : "relax";
+      w.set_box_strain_rate(done ? Vec3::Zero() : rate);
+      if (s.progress) s.progress(pr);
+      if (done) break;
+    }
+    (phase == Phase::gas ? out.gas_steps : phase == Phase::approach ? out.approach_steps : out.relax_steps) += 1;
+    w.step();
+    if (phase == Phase::relax && held == 0 && s.relaxation == CompactionSettings::Relaxation::fire) fire_step(w, fire);
+  }
+  w.set_box_strain_rate(Vec3::Zero());
+  out.reached = done;
+  out.stress = world_stress(w);
+  out.mean_stress = out.stress.trace() / 3;
+  for (int a = 0; a < 3; ++a) out.largest_stress_deviation = std::max(out.largest_stress_deviation, std::abs(out.stress(a, a) / s.target_mean_stress - 1));
+  out.solid_fraction = solid_fraction(w);
+  out.unbalanced = unbalanced_force_ratio(w);
+  const Energy e = w.energy();
+  out.kinetic_to_elastic = e.elastic > 0 ? e.kinetic / e.elastic : 0.0;
+  out.network = contact_network(w);
   return out;
 }
 

@@ -6,6 +6,7 @@
 #include <functional>
 
 #include "core/grain_size.hpp"
+#include "dem/equilibrium.hpp"
 #include "dem/world.hpp"
 
 namespace shearperm::dem {
@@ -18,31 +19,77 @@ namespace shearperm::dem {
 Particles sparse_random_packing(const LogNormalPsd& psd, const PeriodicBox& cell, double solid_fraction, int material, double density,
                                 std::uint64_t seed);
 
+/// The paper's isotropic, frictionless compaction (Sect. 2.1.2), in three phases:
+///  gas       the sparse cell shrinks isotropically at `gas_rate` until the solid fraction reaches
+///            `quasi_static_from` (or, for a PSD that jams early, the mean stress 10% of the target);
+///  approach  each axis is strained by its own servo, rate_a = gain (σ_aa - σ*)/σ* (shrinking while
+///            below the target), capped at `quasi_static_rate`, so that the network forms at an
+///            inertial number I = γ̇ d50 √(ρ/σ*) of at most the scene's (1e-3: quasi-static);
+///  relax     the same servo holds the target until the assembly is in static equilibrium: the
+///            unbalanced force ratio below `max_unbalanced`, the kinetic energy below
+///            `max_kinetic_to_elastic` of the elastic energy, every normal stress within
+///            `stress_tolerance` of the target (Cundall's and YADE's usual stopping tests), all
+///            three holding over `hold_steps` of plain dynamics.
 struct CompactionSettings {
-  double target_mean_stress = 416e3;  // Pa (the paper's)
-  double tolerance = 0.02;            // |σ_mean - target| / target to count as held
-  long hold_steps = 2000;             // consecutive steps within the tolerance to stop
-  double max_rate = 200;              // 1/s, ceiling of the cell's strain rate
-  long max_steps = 2000000;
-  long measure_every = 10;            // steps between stress evaluations (the rate is held between)
-  std::function<void(long step, double mean_stress)> progress;  // called at each evaluation, if set
+  double target_mean_stress = 416e3;  // σ*, Pa (the paper's)
+  double gas_rate = 200;              // 1/s, shrinking rate of the gas phase
+  double quasi_static_from = 0.60;    // solid fraction that ends the gas phase (below jamming, ~0.64)
+  double quasi_static_rate = 12.5;    // 1/s, cap of each axis' rate from then on (I = 1e-3 for the paper's sand)
+  double gain = 20;                   // 1/s per unit relative stress error (higher stirs the packing while it relaxes)
+  double max_unbalanced = 1e-3;
+  double max_kinetic_to_elastic = 1e-6;
+  double stress_tolerance = 0.01;
+  long hold_steps = 1000;
+  /// How the relax phase removes kinetic energy: `dynamics` leaves it to the contact damping;
+  /// `fire` adds the Fast Inertial Relaxation Engine of Bitzek et al. (2006) on the free grains'
+  /// velocities (see fire_step), which finds the nearest static equilibrium in far fewer steps.
+  enum class Relaxation { dynamics, fire } relaxation = Relaxation::fire;
+  long max_steps = 3000000;
+  long measure_every = 10;  // steps between stress evaluations (the rates are held between)
+  struct Progress {
+    long step = 0;
+    const char* phase = "";
+    double solid_fraction = 0, mean_stress = 0, unbalanced = 0, kinetic_to_elastic = 0;
+  };
+  std::function<void(const Progress&)> progress;  // called at each evaluation, if set
 };
 
 struct CompactionResult {
-  bool reached = false;
+  bool reached = false;   // equilibrium at the target within max_steps
   long steps = 0;
+  long gas_steps = 0, approach_steps = 0, relax_steps = 0;
   double mean_stress = 0;      // Pa
   Eigen::Matrix3d stress;      // Pa, Eq. 3, compression positive
   double solid_fraction = 0;   // Σ grain volumes / cell volume
-  double coordination = 0;     // 2 × contacts / grains
+  double unbalanced = 0;       // unbalanced force ratio at the end
+  double kinetic_to_elastic = 0;
+  double largest_stress_deviation = 0;  // max_a |σ_aa/σ* - 1|
+  ContactNetwork network;      // coordination, mechanical coordination, rattlers
 };
 
 /// Mean stress of Eq. 3 over the World's grain contacts (compression positive), Pa.
 Eigen::Matrix3d world_stress(const World& w);
 
-/// Shrinks (or relaxes) the periodic cell isotropically at a rate proportional to the stress error
-/// until the mean stress has stayed within the tolerance for hold_steps steps. The caller sets the
-/// friction (the paper compacts frictionless, then restores it).
+/// Unbalanced force ratio, kinetic / elastic energy and the contact network of a World now (the
+/// free grains' resultants; rigid bodies' members and fixed grains are left out).
+double unbalanced_force_ratio(const World& w);
+ContactNetwork contact_network(const World& w);
+
+/// FIRE's state between steps (Bitzek et al. 2006, PRL 97:170201, with their parameters N_min = 5,
+/// α_start = 0.1, f_α = 0.99; the time step stays the World's).
+struct FireState {
+  double alpha = 0.1;
+  long downhill_steps = 0;
+};
+/// One FIRE update of the free grains' velocities after a step: with P = Σ F·v > 0 the velocity
+/// (a 3N vector) is turned towards the force, v ← (1 - α) v + α |v| F/|F|, and α shrinks after 5
+/// steps downhill; with P <= 0 every velocity is set to zero and α restarts. The kinetic energy this
+/// removes is booked as numerical dissipation, so that the energy balance still closes.
+void fire_step(World& w, FireState& state);
+
+/// Runs the three phases above on a World whose box is periodic along x, y and z. The caller sets
+/// the friction (the paper compacts frictionless, then restores it). Throws std::invalid_argument
+/// for a box not periodic in all axes or non-positive rates, stresses or tolerances.
 CompactionResult compact_isotropic(World& w, const CompactionSettings& s);
 
 }  // namespace shearperm::dem

@@ -41,18 +41,32 @@ void read_packing(const Reader& rd, const toml::table& t, ShearScene& s) {
 }
 
 void read_compaction(const Reader& rd, const toml::table& t, ShearScene& s) {
-  rd.only_keys(t, "compaction", {"mean_stress", "tolerance", "hold_steps", "max_rate", "max_steps"});
+  rd.only_keys(t, "compaction", {"mean_stress", "gas_rate", "quasi_static_from", "inertial_number", "gain", "max_unbalanced", "max_kinetic_to_elastic",
+                                 "stress_tolerance", "max_steps", "relaxation", "hold_steps"});
   CompactionSettings& c = s.compaction;
   c.target_mean_stress = positive(rd, t, "mean_stress", c.target_mean_stress);
-  c.tolerance = positive(rd, t, "tolerance", c.tolerance);
-  c.hold_steps = static_cast<long>(positive(rd, t, "hold_steps", static_cast<double>(c.hold_steps)));
-  c.max_rate = positive(rd, t, "max_rate", c.max_rate);
+  c.gas_rate = positive(rd, t, "gas_rate", c.gas_rate);
+  c.quasi_static_from = positive(rd, t, "quasi_static_from", c.quasi_static_from);
+  if (c.quasi_static_from >= 0.7) rd.fail(*t.get("quasi_static_from"), "quasi_static_from must be a solid fraction below jamming (< 0.7)");
+  s.compaction_inertial_number = positive(rd, t, "inertial_number", s.compaction_inertial_number);
+  c.gain = positive(rd, t, "gain", c.gain);
+  c.max_unbalanced = positive(rd, t, "max_unbalanced", c.max_unbalanced);
+  c.max_kinetic_to_elastic = positive(rd, t, "max_kinetic_to_elastic", c.max_kinetic_to_elastic);
+  c.stress_tolerance = positive(rd, t, "stress_tolerance", c.stress_tolerance);
   c.max_steps = static_cast<long>(positive(rd, t, "max_steps", static_cast<double>(c.max_steps)));
+  c.hold_steps = static_cast<long>(positive(rd, t, "hold_steps", static_cast<double>(c.hold_steps)));
+  if (const toml::node* n = t.get("relaxation")) {
+    const auto v = n->value<std::string>();
+    if (!v || (*v != "fire" && *v != "dynamics")) rd.fail(*n, "relaxation must be \"fire\" or \"dynamics\"");
+    c.relaxation = *v == "fire" ? CompactionSettings::Relaxation::fire : CompactionSettings::Relaxation::dynamics;
+  }
+  // I = γ̇ d √(ρ/p) at the target stress (GDR MiDi 2004)
+  c.quasi_static_rate = s.compaction_inertial_number / (s.psd.d50 * std::sqrt(s.material.density / c.target_mean_stress));
 }
 
 void read_shear(const Reader& rd, const toml::table& t, ShearScene& s) {
   rd.only_keys(t, "shear", {"vertical_stress", "inertial_number", "strain", "platen_thickness", "snapshot_every", "ramp_strain", "servo_gain",
-                            "settle_hold"});
+                            "settle_hold", "settle_tolerance"});
   ShearSettings& sh = s.shear;
   sh.vertical_stress = positive(rd, t, "vertical_stress", s.compaction.target_mean_stress);
   s.inertial_number = positive(rd, t, "inertial_number", 1e-3);
@@ -65,6 +79,7 @@ void read_shear(const Reader& rd, const toml::table& t, ShearScene& s) {
   sh.servo_gain = positive(rd, t, "servo_gain", sh.servo_gain);
   if (sh.servo_gain >= 1) rd.fail(*t.get("servo_gain"), "servo_gain must be in (0, 1)");
   s.settle_hold = static_cast<long>(positive(rd, t, "settle_hold", static_cast<double>(s.settle_hold)));
+  s.settle_tolerance = positive(rd, t, "settle_tolerance", s.settle_tolerance);
   // I = γ̇ d √(ρ/p)  =>  γ̇ = I / (d50 √(ρ/σ_yy))
   sh.shear_rate = s.inertial_number / (s.psd.d50 * std::sqrt(s.material.density / sh.vertical_stress));
 }

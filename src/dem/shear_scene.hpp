@@ -4,9 +4,12 @@
 //                (the grains; compaction runs with friction 0, the shear with this friction)
 //   [packing]    d50, d10 (by volume), size = [x, y, z] of the compacted assembly (y the height),
 //                sparse_solid_fraction (0.25), expected_solid_fraction (0.65: sizes the sparse cell), seed
-//   [compaction] mean_stress (416e3), tolerance (0.02), hold_steps (2000), max_rate (200 1/s), max_steps
+//   [compaction] mean_stress (416e3), gas_rate (200 1/s), quasi_static_from (0.60), inertial_number (1e-3),
+//                gain (20 1/s), max_unbalanced (1e-3), max_kinetic_to_elastic (1e-6), stress_tolerance (0.01),
+//                hold_steps (1000), relaxation ("fire" | "dynamics"), max_steps (CompactionSettings, packing.hpp)
 //   [shear]      vertical_stress (= mean_stress), inertial_number (1e-3), strain (0.2), platen_thickness
-//                (2 d50), snapshot_every (0.02), ramp_strain (0.002), servo_gain (0.2), settle_hold (500)
+//                (2 d50), snapshot_every (0.02), ramp_strain (0.002), servo_gain (0.2), settle_hold (500),
+//                settle_tolerance (0.02)
 //   [run]        dt, safety (0.3), tangential, mass_damping, skin, damping_components, damping_mass,
 //                history_every (steps; 0: every 0.1% strain), checkpoint_every (steps; 0: every 1% strain)
 // The shear rate follows from the inertial number I = γ̇ d50 √(ρ/σ_yy) (GDR MiDi 2004; I <= 1e-3
@@ -30,9 +33,11 @@ struct ShearScene {
   std::uint64_t seed = 1;
   CompactionSettings compaction;
   ShearSettings shear;  // shear_rate from the inertial number
-  double inertial_number = 1e-3;
+  double inertial_number = 1e-3;             // of the shear
+  double compaction_inertial_number = 1e-3;  // of the compaction's approach, at the target stress
   double final_strain = 0.2, snapshot_every = 0.02;
   long settle_hold = 500;
+  double settle_tolerance = 0.02;
   Settings settings;
   long history_every = 0, checkpoint_every = 0;  // steps (0: by strain, see above)
   std::string source;

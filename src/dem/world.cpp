@@ -17,6 +17,7 @@ std::string at_particle(std::size_t i) { return "particle " + std::to_string(i) 
 
 double reduced(double a, double b) { return a * b / (a + b); }
 
+
 }  // namespace
 
 void Particles::add(const Vec3& x, double r, int material_index, double density) {

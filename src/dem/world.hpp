@@ -75,7 +75,7 @@ struct Settings {
 
 struct Energy {
   double kinetic = 0, elastic = 0;                           // J at t_n (translation + rotation)
-  double friction = 0, viscous = 0, mass_damping = 0;         // J dissipated since the start
+  double friction = 0, viscous = 0, mass_damping = 0;         // J dissipated since the start (mass_damping: mass damping and numerical relaxation)
   double external_work = 0;                                   // J done on the system by drivers and gravity
   double initial = 0;                                         // kinetic + elastic at the start
   /// kinetic + elastic + dissipated - external work - initial: zero up to the time-stepping error.
@@ -123,6 +123,9 @@ class World {
   Vec3 synchronized_velocity(std::size_t i) const;
   Vec3 synchronized_angular_velocity(std::size_t i) const;
   Energy energy() const;
+  /// Books `joules` taken out of (or, if negative, put into) the grains' motion by a scheme outside
+  /// the integrator (the compaction's FIRE relaxation sets velocities), with the numerical damping.
+  void add_numerical_dissipation(double joules) { energy_.mass_damping += joules; }
   /// Every pair that has touched since the start, in the original numbering, sorted by (i, j), plane
   /// contacts (j < 0) after a particle's pairs.
   std::vector<ContactRecord> contact_records() const;

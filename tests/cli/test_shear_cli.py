@@ -1,5 +1,6 @@
 """`shearperm shear` and `shearperm micro` on the command line, on tests/shear/small.toml (~2200 grains,
-sheared to 12%): the compaction reaches a dense isotropic state, the sample dilates and its stress
+sheared to 12%): the compaction reaches static equilibrium at 416 kPa (unbalanced force, kinetic
+energy, each normal stress, an isostatic network) and writes sparse.csv and scene.json, the sample dilates and its stress
 ratio peaks above the residual, the servo holds sigma_yy, snapshots and band.json are written; a run
 killed after a checkpoint and continued with --resume writes the same history (wall time aside);
 bad scenes get one line naming the file and line, a non-zero exit and no summary.
@@ -70,10 +71,20 @@ if res.returncode != 0:
 else:
     s = json.load(open(os.path.join(out, "summary.json")))
     c, st = s["compaction"], s["strength"]
-    if not (0.33 < c["porosity"] < 0.38 and c["coordination"] > 4.5 and c["stress_anisotropy"] < 0.05):
-        failures.append(f"compaction: porosity {c['porosity']}, coordination {c['coordination']}, anisotropy {c['stress_anisotropy']}")
-    if abs(c["mean_stress"] / 416e3 - 1) > 0.02:
+    if not (0.33 < c["porosity"] < 0.37 and c["coordination"] > 5.5 and c["stress_anisotropy"] < 0.01):
+        failures.append(f"compaction: porosity {c['porosity']}, coordination {c['coordination']}, largest normal stress error {c['stress_anisotropy']}")
+    if abs(c["mean_stress"] / 416e3 - 1) > 0.01:
         failures.append(f"compaction mean stress {c['mean_stress']}")
+    # static equilibrium (the scene's stopping tests) and an isostatic frictionless network (Z_mech >= 6)
+    if not (c["unbalanced_force"] < 1e-3 and c["kinetic_to_elastic"] < 1e-6 and c["mechanical_coordination"] >= 5.95 and c["rattler_fraction"] < 0.2):
+        failures.append(f"compaction not in equilibrium: {c}")
+    scene = json.load(open(os.path.join(out, "scene.json")))
+    if scene["run"]["dt"] != s["dt"] or scene["compaction"]["mean_stress"] != 416e3 or scene["packing"]["seed"] != 3:
+        failures.append(f"scene.json does not hold the run's settings: {scene}")
+    with open(os.path.join(out, "sparse.csv")) as f:
+        sparse_rows = sum(1 for line in f if line[:1].isdigit() or line[:1] == "-")
+    if sparse_rows != s["grains"]:
+        failures.append(f"sparse.csv holds {sparse_rows} grains, the run {s['grains']}")
     if not st["final_volumetric_strain"] > 0.01:
         failures.append(f"no dilation: volumetric strain {st['final_volumetric_strain']}")
     # a peak: the ratio's maximum before half the final strain, the last quarter's mean 5% below it

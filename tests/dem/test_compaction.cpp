@@ -1,8 +1,12 @@
 // The packing stages of the shear test: sparse random placement from the paper's PSD (no overlaps,
 // the PSD's quantiles), and frictionless isotropic compaction by the strained periodic cell under
-// a stress servo: it reaches the target mean stress (Eq. 3) and holds it within 2%, the stress is
-// isotropic, and the work of the moving cell closes the energy balance.
+// per-axis stress servos to static equilibrium: every normal stress within 1% of the target, the
+// unbalanced force and kinetic energy below the stopping tests, an isostatic load-bearing network,
+// and the work of the moving cell closing the energy balance. The equilibrium measures themselves
+// (rattlers, mechanical coordination, unbalanced force) are checked on hand-made contact sets.
+#include <array>
 #include <cmath>
+#include <map>
 
 #include <gtest/gtest.h>
 
@@ -31,20 +35,102 @@ TEST(Packing, SparseRandomPlacementHasNoOverlapAndThePsd) {
   EXPECT_THROW(sparse_random_packing(psd, box, 0.5, 0, 2650, 1), std::invalid_argument);
 }
 
-TEST(Compaction, ServoBringsASparseGasToTheTargetMeanStressAndHoldsIt) {
+TEST(Compaction, ReachesStaticEquilibriumAtTheTargetStress) {
   const LogNormalPsd psd = LogNormalPsd::from_d10(0.8e-3, 0.6e-3);
   Particles p = sparse_random_packing(psd, cube(6e-3), 0.2, 0, 2650, 5);
   Settings s;
-  World w(p, {{"quartz", 29e9, 0.15, 2650, 0.0, 0.3}}, {}, cube(6e-3), s);  // frictionless, damped
+  World w(p, {{"quartz", 29e9, 0.15, 2650, 0.0, 0.12}}, {}, cube(6e-3), s);  // frictionless, the paper's damping
   CompactionSettings c;
-  c.hold_steps = 3000;
   const CompactionResult r = compact_isotropic(w, c);
-  ASSERT_TRUE(r.reached) << "mean stress " << r.mean_stress << " Pa after " << r.steps << " steps";
-  EXPECT_NEAR(r.mean_stress / 416e3, 1, 0.02);
-  for (int a = 0; a < 3; ++a) EXPECT_NEAR(r.stress(a, a) / r.mean_stress, 1, 0.1) << a;  // isotropic
-  EXPECT_GT(r.solid_fraction, 0.55);  // frictionless random packing: near random close packing
-  EXPECT_GT(r.coordination, 5.0);
+  ASSERT_TRUE(r.reached) << "unbalanced " << r.unbalanced << ", kinetic/elastic " << r.kinetic_to_elastic << " after " << r.steps << " steps";
+  for (int a = 0; a < 3; ++a) EXPECT_NEAR(r.stress(a, a) / 416e3, 1, 0.01) << a;  // each normal stress, not only the mean
+  EXPECT_LT(r.unbalanced, 1e-3);
+  EXPECT_LT(r.kinetic_to_elastic, 1e-6);
+  EXPECT_GT(r.gas_steps, 0);
+  EXPECT_GT(r.approach_steps, 0);
+  // a frictionless packing in static equilibrium is at least isostatic: Z_mech >= 2d = 6 (O'Hern et al. 2003)
+  EXPECT_GE(r.network.mechanical_coordination, 5.95);
+  EXPECT_LT(r.network.mechanical_coordination, 6.5);
+  EXPECT_GT(r.solid_fraction, 0.62);  // near random close packing of a narrow PSD (~0.64-0.65)
+  EXPECT_LT(r.solid_fraction, 0.68);
   const Energy e = w.energy();
   EXPECT_GT(e.external_work, 0);
   EXPECT_LT(std::abs(e.balance()), 0.05 * e.external_work) << e.balance() << " of " << e.external_work;
+}
+
+TEST(Compaction, RefusesACellThatIsNotPeriodic) {
+  PeriodicBox box = cube(6e-3);
+  box.periodic[1] = false;
+  Particles p;
+  p.add(Vec3(3e-3, 3e-3, 3e-3), 0.5e-3, 0, 2650);
+  World w(p, {{"quartz", 29e9, 0.15, 2650, 0.0, 0.12}}, {}, box, Settings{});
+  EXPECT_THROW(compact_isotropic(w, CompactionSettings{}), std::invalid_argument);
+}
+
+// ---- equilibrium measures on hand-made contact sets ----
+
+namespace {
+
+/// Contacts of a periodic face-centred cubic lattice of n x n x n cubic cells (4 grains each):
+/// every grain touches its 12 nearest neighbours.
+std::vector<std::pair<int, int>> fcc_contacts(int n) {
+  const int basis[4][3] = {{0, 0, 0}, {1, 1, 0}, {1, 0, 1}, {0, 1, 1}};  // in half cells
+  const int m = 2 * n;                                                   // lattice sites per axis, in half cells
+  std::map<std::array<int, 3>, int> index;
+  for (int cz = 0; cz < n; ++cz)
+    for (int cy = 0; cy < n; ++cy)
+      for (int cx = 0; cx < n; ++cx)
+        for (const auto& b : basis) index[{2 * cx + b[0], 2 * cy + b[1], 2 * cz + b[2]}] = static_cast<int>(index.size());
+  std::vector<std::pair<int, int>> pairs;
+  for (const auto& [site, i] : index)
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dz = -1; dz <= 1; ++dz) {
+          if (std::abs(dx) + std::abs(dy) + std::abs(dz) != 2) continue;  // the 12 vectors (±1, ±1, 0) and permutations
+          const int j = index.at({(site[0] + dx + m) % m, (site[1] + dy + m) % m, (site[2] + dz + m) % m});
+          if (i < j) pairs.emplace_back(i, j);
+        }
+  return pairs;
+}
+
+}  // namespace
+
+TEST(Equilibrium, FccLatticeHasNoRattlers) {
+  const auto pairs = fcc_contacts(3);  // 108 grains, 648 contacts
+  ASSERT_EQ(pairs.size(), 648u);
+  const ContactNetwork net = contact_network(108, pairs);
+  EXPECT_DOUBLE_EQ(net.coordination, 12.0);
+  EXPECT_DOUBLE_EQ(net.mechanical_coordination, 12.0);
+  EXPECT_EQ(net.rattlers, 0u);
+}
+
+TEST(Equilibrium, RattlersAreRemovedRepeatedly) {
+  auto pairs = fcc_contacts(3);
+  // grain 108 touches two lattice grains and 109 (three contacts: a rattler); grain 109 touches 108
+  // and three lattice grains: four contacts, but three once 108 is gone, so it goes too; grain 110
+  // touches nothing
+  pairs.insert(pairs.end(), {{108, 0}, {108, 1}, {109, 108}, {109, 3}, {109, 4}, {109, 5}});
+  const ContactNetwork net = contact_network(111, pairs);
+  EXPECT_EQ(net.rattlers, 3u);
+  EXPECT_DOUBLE_EQ(net.rattler_fraction, 3.0 / 111.0);
+  EXPECT_DOUBLE_EQ(net.mechanical_coordination, 12.0);  // the lattice alone
+  EXPECT_DOUBLE_EQ(net.coordination, 2.0 * 654 / 111);
+  // an isolated tetrahedron: four grains of three contacts each, all rattlers
+  const ContactNetwork tetra = contact_network(4, {{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}});
+  EXPECT_EQ(tetra.rattlers, 4u);
+  EXPECT_DOUBLE_EQ(tetra.mechanical_coordination, 0.0);
+  EXPECT_DOUBLE_EQ(tetra.coordination, 3.0);
+  EXPECT_THROW(contact_network(4, {{0, 4}}), std::invalid_argument);
+  EXPECT_THROW(contact_network(4, {{2, 2}}), std::invalid_argument);
+}
+
+TEST(Equilibrium, UnbalancedForceRatio) {
+  // a balanced chain a - b - c under end loads: every resultant vanishes
+  const Vec3 f(0, 0, 5.0);
+  EXPECT_DOUBLE_EQ(unbalanced_force_ratio({Vec3::Zero(), Vec3::Zero(), Vec3::Zero()}, {f, f}), 0.0);
+  // resultants of 3 N and 4 N on two of four grains (mean 1.75 N) over contact forces of 2 and 6 N (mean 4 N)
+  const double r = unbalanced_force_ratio({Vec3(3, 0, 0), Vec3(0, 0, 0), Vec3(0, 4, 0), Vec3::Zero()}, {Vec3(0, 2, 0), Vec3(0, 0, -6)});
+  EXPECT_DOUBLE_EQ(r, 1.75 / 4.0);
+  EXPECT_TRUE(std::isinf(unbalanced_force_ratio({Vec3(1, 0, 0)}, {})));
+  EXPECT_THROW(unbalanced_force_ratio({}, {f}), std::invalid_argument);
 }

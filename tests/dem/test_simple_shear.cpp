@@ -36,7 +36,6 @@ const Compacted& compacted() {
     s.safety = 0.3;
     World w(p, {frictionless}, {}, sparse, s);
     CompactionSettings cs;
-    cs.hold_steps = 1000;
     if (!compact_isotropic(w, cs).reached) throw std::runtime_error("compaction failed");
     Compacted out;
     for (std::size_t id = 0; id < w.particles().size(); ++id) {
