@@ -28,7 +28,8 @@ shearperm_gtest(test_micro SOURCES micro/test_micro.cpp micro/test_profiles.cpp 
 
 # Python scripts run on the shearperm binary (Debian's python3, see SHEARPERM_PYTHON)
 function(shearperm_script_test name script label timeout)
-  add_test(NAME ${name} COMMAND ${SHEARPERM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/${script} $<TARGET_FILE:shearperm>)
+  # scripts are named relative to tests/, wherever the call is
+  add_test(NAME ${name} COMMAND ${SHEARPERM_PYTHON} ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/${script} $<TARGET_FILE:shearperm>)
   set_tests_properties(${name} PROPERTIES LABELS ${label} TIMEOUT ${timeout})
 endfunction()
 
@@ -38,8 +39,8 @@ shearperm_script_test(cli.dem cli/test_dem_cli.py unit 300)
 shearperm_script_test(cli.shear cli/test_shear_cli.py unit 600)
 # quasi-static: halving the inertial number leaves the stress ratio unchanged (two runs of the small scene)
 shearperm_script_test(shear.inertial_number shear/check_inertial_number.py slow 3600)
-# the DEM's Mindlin law against YADE's on the same oblique impacts
-shearperm_script_test(crosscheck.yade_mindlin dem/crosscheck_yade.py crosscheck 300)
+# YADE on the same scenes: impacts (Chung & Ooi 1-2, oblique Mindlin), compaction, simple shear (tests/yade/)
+add_subdirectory(yade)
 # OpenFOAM simpleFoam on the voxel pore meshes: analytic duct, and the LBM on the same images
 shearperm_script_test(crosscheck.openfoam foam/crosscheck_openfoam.py crosscheck 600)
 # Euler numbers against scikit-image (Debian python3-skimage) on images the CLI wrote

@@ -107,59 +107,92 @@ void fire_step(World& w, FireState& state) {
     const double mix = state.alpha * std::sqrt(vv / ff);
     for (std::size_t i = 0; i < p.size(); ++i)
       if (free(i)) p.velocity[i] = (1 - state.alpha) * p.velocity[i] + mix * p.force[i];
-    if (++state.downhill_steps > 5) state.alpha *= 0.99;
+    if (++state.downhill_steps > 5) {
+      w.set_dt(std::min(1.1 * w.dt(), state.max_dt_factor * state.nominal_dt));
+      state.alpha *= 0.99;
+    }
   } else {
     for (std::size_t i = 0; i < p.size(); ++i)
       if (free(i)) p.velocity[i] = Vec3::Zero(), p.angular_velocity[i] = Vec3::Zero();
-    state = FireState{};
+    w.set_dt(std::max(0.5 * w.dt(), state.nominal_dt));
+    state.alpha = 0.1, state.downhill_steps = 0;
   }
   w.add_numerical_dissipation(kinetic_before - w.energy().kinetic);
 }
+
+namespace {
+
+struct StressError {
+  Eigen::Matrix3d sigma;
+  Vec3 relative = Vec3::Zero();  // (σ_aa - σ*)/σ*, < 0 below the target
+  double largest = 0;            // max_a |relative_a|
+};
+
+StressError stress_error(const World& w, double target) {
+  StressError e;
+  e.sigma = world_stress(w);
+  for (int a = 0; a < 3; ++a) e.relative[a] = (e.sigma(a, a) - target) / target, e.largest = std::max(e.largest, std::abs(e.relative[a]));
+  return e;
+}
+
+/// Each axis' strain rate: proportional to its stress error, capped at the quasi-static rate.
+Vec3 servo_rate(const StressError& e, const CompactionSettings& s) {
+  Vec3 rate;
+  for (int a = 0; a < 3; ++a) rate[a] = std::clamp(s.gain * e.relative[a], -s.quasi_static_rate, s.quasi_static_rate);
+  return rate;
+}
+
+}  // namespace
 
 CompactionResult compact_isotropic(World& w, const CompactionSettings& s) {
   check(w, s);
   CompactionResult out;
   enum class Phase { gas, approach, relax } phase = Phase::gas;
+  // relax: the servo is off while FIRE finds the static equilibrium of the grains in the fixed cell
+  // (a fixed energy landscape; a moving cell keeps setting off rearrangements, and near jamming they
+  // never die out). A minimum whose stresses have drifted out of the tolerance is strained back by
+  // the servo to within half of it, and relaxed again; a drift beyond 10% brings the servo back at once.
+  bool servo = true;
   const long every = std::max(1L, s.measure_every);
   bool done = false;
   long held = 0;  // steps the equilibrium tests have held
-  FireState fire;
+  const double nominal_dt = w.dt();
+  FireState fire{nominal_dt};
   for (out.steps = 0; out.steps < s.max_steps && !done; ++out.steps) {
     if (out.steps % every == 0) {
-      const Eigen::Matrix3d sigma = world_stress(w);
-      const double mean = sigma.trace() / 3;
-      CompactionSettings::Progress pr{out.steps, "gas", solid_fraction(w), mean, 0, 0};
-      if (phase == Phase::gas && (pr.solid_fraction >= s.quasi_static_from || mean >= 0.1 * s.target_mean_stress)) phase = Phase::approach;
-      Vec3 rate = Vec3::Constant(-s.gas_rate);
-      double deviation = 0;
-      if (phase != Phase::gas) {
-        for (int a = 0; a < 3; ++a) {
-          const double error = (sigma(a, a) - s.target_mean_stress) / s.target_mean_stress;  // < 0: below the target, shrink
-          rate[a] = std::clamp(s.gain * error, -s.quasi_static_rate, s.quasi_static_rate);
-          deviation = std::max(deviation, std::abs(error));
-        }
-        if (phase == Phase::approach && deviation < s.stress_tolerance) phase = Phase::relax;
-      }
-      if (phase == Phase::relax) {
-        const Energy e = w.energy();
+      const StressError e = stress_error(w, s.target_mean_stress);
+      CompactionSettings::Progress pr{out.steps, "gas", solid_fraction(w), e.sigma.trace() / 3, 0, 0};
+      if (phase == Phase::gas && (pr.solid_fraction >= s.quasi_static_from || pr.mean_stress >= 0.5 * s.target_mean_stress)) phase = Phase::approach;
+      if (phase == Phase::approach && e.largest < s.stress_tolerance) phase = Phase::relax, servo = false;
+      if (phase == Phase::relax && servo && e.largest < 0.5 * s.stress_tolerance) servo = false, fire = FireState{nominal_dt};
+      if (phase == Phase::relax && !servo && e.largest > 0.1) servo = true;
+      if (phase == Phase::relax && !servo) {
+        const Energy en = w.energy();
         pr.unbalanced = unbalanced_force_ratio(w);
-        pr.kinetic_to_elastic = e.elastic > 0 ? e.kinetic / e.elastic : 1e300;
-        const bool still = deviation < s.stress_tolerance && pr.unbalanced < s.max_unbalanced && pr.kinetic_to_elastic < s.max_kinetic_to_elastic;
+        pr.kinetic_to_elastic = en.elastic > 0 ? en.kinetic / en.elastic : 1e300;
+        const bool still = pr.unbalanced < s.max_unbalanced && pr.kinetic_to_elastic < s.max_kinetic_to_elastic;
+        if (still && e.largest >= s.stress_tolerance) servo = true, ++out.restrains;  // a minimum, but not at the target
         // the tests must keep holding for hold_steps of plain dynamics (no FIRE): a state FIRE has
         // just quenched is not yet known to be static
-        held = still ? held + (held == 0 ? 1 : every) : 0;
-        done = still && held > s.hold_steps;
+        held = still && !servo ? held + (held == 0 ? 1 : every) : 0;
+        if (held > 0) w.set_dt(nominal_dt);  // the hold is plain dynamics at the World's own step
+        done = held > s.hold_steps;
+      } else {
+        held = 0;
+        if (phase != Phase::relax) w.set_dt(nominal_dt);
       }
-      pr.phase = phase == Phase::gas ? "gas" : phase == Phase::approach ? "approach" : "relax";
+      const Vec3 rate = phase == Phase::gas ? Vec3::Constant(-s.gas_rate) : phase == Phase::approach || servo ? servo_rate(e, s) : Vec3::Zero();
+      pr.phase = phase == Phase::gas ? "gas" : phase == Phase::approach ? "approach" : servo ? "relax (servo)" : "relax";
       w.set_box_strain_rate(done ? Vec3::Zero() : rate);
       if (s.progress) s.progress(pr);
       if (done) break;
     }
     (phase == Phase::gas ? out.gas_steps : phase == Phase::approach ? out.approach_steps : out.relax_steps) += 1;
     w.step();
-    if (phase == Phase::relax && held == 0 && s.relaxation == CompactionSettings::Relaxation::fire) fire_step(w, fire);
+    if (phase == Phase::relax && held == 0) fire_step(w, fire);
   }
   w.set_box_strain_rate(Vec3::Zero());
+  w.set_dt(nominal_dt);
   out.reached = done;
   out.stress = world_stress(w);
   out.mean_stress = out.stress.trace() / 3;

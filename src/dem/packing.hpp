@@ -21,15 +21,19 @@ Particles sparse_random_packing(const LogNormalPsd& psd, const PeriodicBox& cell
 
 /// The paper's isotropic, frictionless compaction (Sect. 2.1.2), in three phases:
 ///  gas       the sparse cell shrinks isotropically at `gas_rate` until the solid fraction reaches
-///            `quasi_static_from` (or, for a PSD that jams early, the mean stress 10% of the target);
+///            `quasi_static_from` (or, for a PSD that jams early, the mean stress half the target;
+///            collisions in the dense gas set off brief stress peaks well below that);
 ///  approach  each axis is strained by its own servo, rate_a = gain (σ_aa - σ*)/σ* (shrinking while
 ///            below the target), capped at `quasi_static_rate`, so that the network forms at an
 ///            inertial number I = γ̇ d50 √(ρ/σ*) of at most the scene's (1e-3: quasi-static);
-///  relax     the same servo holds the target until the assembly is in static equilibrium: the
-///            unbalanced force ratio below `max_unbalanced`, the kinetic energy below
-///            `max_kinetic_to_elastic` of the elastic energy, every normal stress within
-///            `stress_tolerance` of the target (Cundall's and YADE's usual stopping tests), all
-///            three holding over `hold_steps` of plain dynamics.
+///  relax     the grains relax in the fixed cell, FIRE (fire_step) taking the kinetic energy out,
+///            until the assembly is in static equilibrium: the unbalanced force ratio below
+///            `max_unbalanced` and the kinetic energy below `max_kinetic_to_elastic` of the elastic
+///            energy (Cundall's and YADE's stopping tests), both holding over `hold_steps` of plain
+///            dynamics, with every normal stress within `stress_tolerance` of the target. A relaxed
+///            state whose stresses have drifted out of it (the network rearranges: near jamming a
+///            frictionless packing creeps) is strained back by the servo to half the tolerance and
+///            relaxed again ("restrains").
 struct CompactionSettings {
   double target_mean_stress = 416e3;  // σ*, Pa (the paper's)
   double gas_rate = 200;              // 1/s, shrinking rate of the gas phase
@@ -40,10 +44,6 @@ struct CompactionSettings {
   double max_kinetic_to_elastic = 1e-6;
   double stress_tolerance = 0.01;
   long hold_steps = 1000;
-  /// How the relax phase removes kinetic energy: `dynamics` leaves it to the contact damping;
-  /// `fire` adds the Fast Inertial Relaxation Engine of Bitzek et al. (2006) on the free grains'
-  /// velocities (see fire_step), which finds the nearest static equilibrium in far fewer steps.
-  enum class Relaxation { dynamics, fire } relaxation = Relaxation::fire;
   long max_steps = 3000000;
   long measure_every = 10;  // steps between stress evaluations (the rates are held between)
   struct Progress {
@@ -58,6 +58,7 @@ struct CompactionResult {
   bool reached = false;   // equilibrium at the target within max_steps
   long steps = 0;
   long gas_steps = 0, approach_steps = 0, relax_steps = 0;
+  long restrains = 0;     // relaxed states strained back to the target stress
   double mean_stress = 0;      // Pa
   Eigen::Matrix3d stress;      // Pa, Eq. 3, compression positive
   double solid_fraction = 0;   // Σ grain volumes / cell volume
@@ -76,15 +77,19 @@ double unbalanced_force_ratio(const World& w);
 ContactNetwork contact_network(const World& w);
 
 /// FIRE's state between steps (Bitzek et al. 2006, PRL 97:170201, with their parameters N_min = 5,
-/// α_start = 0.1, f_α = 0.99; the time step stays the World's).
+/// f_inc = 1.1, f_dec = 0.5, α_start = 0.1, f_α = 0.99; the time step grows to at most
+/// `max_dt_factor` times the World's own, which fire_step needs in `nominal_dt`).
 struct FireState {
+  double nominal_dt = 0;
+  double max_dt_factor = 5;
   double alpha = 0.1;
   long downhill_steps = 0;
 };
 /// One FIRE update of the free grains' velocities after a step: with P = Σ F·v > 0 the velocity
-/// (a 3N vector) is turned towards the force, v ← (1 - α) v + α |v| F/|F|, and α shrinks after 5
-/// steps downhill; with P <= 0 every velocity is set to zero and α restarts. The kinetic energy this
-/// removes is booked as numerical dissipation, so that the energy balance still closes.
+/// (a 3N vector) is turned towards the force, v ← (1 - α) v + α |v| F/|F|, and after 5 steps
+/// downhill the step grows by 1.1 and α shrinks by 0.99; with P <= 0 every velocity is set to zero,
+/// the step halves (not below the nominal one) and α restarts. The kinetic energy this removes is
+/// booked as numerical dissipation, so that the energy balance still closes.
 void fire_step(World& w, FireState& state);
 
 /// Runs the three phases above on a World whose box is periodic along x, y and z. The caller sets

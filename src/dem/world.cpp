@@ -407,6 +407,11 @@ void World::deform_box() {
   for (int a = 0; a < 3; ++a) box_.hi[a] = box_.lo[a] + box_.length(a) * factor[a];
 }
 
+void World::set_dt(double dt) {
+  if (!(dt > 0)) throw std::invalid_argument("the time step must be positive");
+  dt_ = dt;
+}
+
 void World::set_box_strain_rate(const Vec3& rate) {
   for (int a = 0; a < 3; ++a)
     if (rate[a] != 0 && !box_.periodic[a]) throw std::invalid_argument("only periodic axes of the box can be strained");

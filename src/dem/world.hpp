@@ -109,6 +109,9 @@ class World {
   double time() const { return time_; }
   long steps() const { return steps_; }
   double dt() const { return dt_; }
+  /// Changes the time step from the next step on (the compaction's FIRE relaxation adapts it and
+  /// gives the original back). Throws std::invalid_argument for dt <= 0.
+  void set_dt(double dt);
   double critical_step() const { return critical_; }
   /// The particles in the World's own order: above kSpatialSortMin particles they are sorted by
   /// position at construction; original_index / index_of map to and from the order given.

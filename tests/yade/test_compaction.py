@@ -1,0 +1,65 @@
+"""The frictionless isotropic compaction of `shearperm shear --compaction-only` against YADE 2023.02a
+(yade_scripts/compaction.py: the same sparse grains RUN/sparse.csv and settings RUN/scene.json,
+PeriTriaxController with stressMask 7) on tests/yade/compaction.toml (~2,200 grains, faster rates
+than the paper's so that YADE finishes in a few minutes, the same in both codes): porosity within
+0.003 and mechanical coordination (rattlers with < 4 contacts removed repeatedly) within 0.1.
+Prints both states, the unbalanced force, kinetic/elastic energy and the wall times.
+Run by ctest with the shearperm binary as argument (label crosscheck); exits 77 (skipped) when
+yade is not on PATH."""
+import json
+import os
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+
+binary = sys.argv[1]
+if shutil.which("yade") is None:
+    print("yade is not on PATH (scripts/install-deps.sh installs it): skipped")
+    sys.exit(77)
+here = os.path.dirname(os.path.abspath(__file__))
+root = os.path.normpath(os.path.join(here, "..", ".."))
+work = tempfile.mkdtemp(prefix="shearperm-yade-compaction-")
+run = os.path.join(work, "run")
+
+t0 = time.time()
+res = subprocess.run([binary, "shear", os.path.join(here, "compaction.toml"), "-o", run, "--compaction-only"], capture_output=True, text=True,
+                     timeout=600, env=dict(os.environ, OMP_NUM_THREADS="1"))
+if res.returncode != 0:
+    raise SystemExit("shearperm shear --compaction-only failed: " + res.stderr[-2000:])
+ours_wall = time.time() - t0
+with open(os.path.join(run, "compaction.json")) as f:
+    ours = json.load(f)
+
+t0 = time.time()
+out = os.path.join(work, "yade_compaction.json")
+res = subprocess.run(["yade", "-n", "-x", "-j1", os.path.join(root, "yade_scripts", "compaction.py"), run, "-o", out], capture_output=True,
+                     text=True, timeout=900, cwd=work)
+if res.returncode != 0 or not os.path.exists(out):
+    raise SystemExit("compaction.py failed: " + (res.stdout + res.stderr)[-2000:])
+yade_wall = time.time() - t0
+with open(out) as f:
+    theirs = json.load(f)
+
+keys = ("porosity", "coordination", "mechanical_coordination", "rattler_fraction", "unbalanced_force", "kinetic_to_elastic", "steps", "wall_s")
+for k in keys:
+    print(f"{k}: shearperm {ours[k]}, YADE {theirs[k]}")
+print(f"stress_diagonal: shearperm {ours['stress_diagonal']}, YADE {theirs['stress_diagonal']}")
+print(f"wall time of the commands: shearperm {ours_wall:.1f} s, YADE {yade_wall:.1f} s")
+failures = []
+if not theirs.get("reached"):
+    failures.append(f"YADE reached no equilibrium in {theirs['steps']} steps")
+dp = theirs["porosity"] - ours["porosity"]
+dz = theirs["mechanical_coordination"] - ours["mechanical_coordination"]
+print(f"porosity YADE - shearperm = {dp:+.5f} (bound 0.003); mechanical coordination {dz:+.4f} (bound 0.1)")
+if not abs(dp) <= 0.003:
+    failures.append(f"porosity differs by {dp:+.5f}")
+if not abs(dz) <= 0.1:
+    failures.append(f"mechanical coordination differs by {dz:+.4f}")
+if failures:
+    print("\n".join(failures))
+    sys.exit(1)
+shutil.rmtree(work, ignore_errors=True)
+print("shearperm's compaction agrees with YADE's PeriTriaxController compaction")
