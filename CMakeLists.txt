@@ -1,7 +1,7 @@
 cmake_minimum_required(VERSION 3.20)
 project(shearperm VERSION 0.1.0 LANGUAGES CXX)
 
-# Layout and module dependencies: ../shared/DESIGN.md (core <- voxel, lbm, dem <- micro <- upscale <- pipeline <- app).
+# Layout and module dependencies: docs/architecture.md (core <- voxel, lbm, dem <- micro <- upscale <- pipeline <- app).
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)

@@ -1,7 +1,7 @@
 #pragma once
 // The fluid nodes of a binary image and their streaming neighbours (indirect addressing: only
 // fluid nodes are stored, so a 0.34-porosity cell costs a third of the full lattice). The LBM knows
-// images, not spheres: the input is a plain solid mask (DESIGN.md: lbm depends on core only).
+// images, not spheres: the input is a plain solid mask (docs/architecture.md: lbm depends on core only).
 #include <array>
 #include <cstdint>
 #include <vector>

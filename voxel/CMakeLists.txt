@@ -1,5 +1,5 @@
 # shearperm_voxel: sphere packings -> binary images, image I/O, pore-space morphology.
-# Depends on shearperm_core only; knows nothing of flow (DESIGN.md).
+# Depends on shearperm_core only; knows nothing of flow (docs/architecture.md).
 add_library(shearperm_voxel
   geometry.cpp
   image.cpp

@@ -21,7 +21,7 @@ struct Box {
 };
 
 /// A regular grid of cubic voxels. Voxel (i,j,k) has its centre at origin + (i+0.5, j+0.5, k+0.5)·dx
-/// (DESIGN.md, "Images"); `origin` is the box corner, not the first centre.
+/// (docs/formats.md); `origin` is the box corner, not the first centre.
 struct VoxelGrid {
   std::array<std::int64_t, 3> n{0, 0, 0};
   double dx = 0;

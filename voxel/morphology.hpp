@@ -22,7 +22,7 @@ struct PoreMeasures {
 
 PoreMeasures measure_pore_space(const Image& image);
 
-/// The JSON object `morph` prints (DESIGN.md keys, SI units).
+/// The JSON object `morph` prints (docs/cli.md keys, SI units).
 nlohmann::json to_json(const PoreMeasures& m);
 
 }  // namespace shearperm::voxel

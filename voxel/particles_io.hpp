@@ -1,5 +1,5 @@
 #pragma once
-// Particle CSV files (DESIGN.md, "Particle files"): one header row with at least x,y,z,r; optional
+// Particle CSV files (docs/formats.md): one header row with at least x,y,z,r; optional
 // id,vx,vy,vz,wx,wy,wz,rot_x,rot_y,rot_z,fixed; leading '#' lines carry metadata as "# key: value"
 // (box: x0,y0,z0,x1,y1,z1; periodic: e.g. xz; strain: 0.02).
 #include <array>

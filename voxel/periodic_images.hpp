@@ -1,6 +1,6 @@
 #pragma once
 // Spheres as the image box sees them: for each periodic axis of the DEM cell, a sphere that crosses
-// a periodic face also appears shifted by the cell length on the other side (DESIGN.md, voxelize --periodic).
+// a periodic face also appears shifted by the cell length on the other side (docs/cli.md, voxelize --periodic).
 #include <array>
 #include <vector>
 

@@ -1,5 +1,5 @@
 #pragma once
-// The one voxel-centre rule every voxelizer shares (DESIGN.md, "Images"): voxel (i,j,k) is solid iff
+// The one voxel-centre rule every voxelizer shares (docs/formats.md): voxel (i,j,k) is solid iff
 // its centre lies inside or on a sphere. Evaluated as ((dx² + dy²) + dz²) <= r² from per-axis terms
 // precomputed in one place, so that the seed-fill, raster and other exact voxelizers agree bit for
 // bit. The per-axis terms are monotone in |i - centre| (IEEE rounding is monotone), which keeps the

@@ -40,6 +40,7 @@ Subcommand add_dem(CLI::App& root, const GlobalOptions& global);
 Subcommand add_foam(CLI::App& root, const GlobalOptions& global);
 Subcommand add_shear(CLI::App& root, const GlobalOptions& global);
 Subcommand add_micro(CLI::App& root, const GlobalOptions& global);
+Subcommand add_crosscheck_yade(CLI::App& root, const GlobalOptions& global);
 
 /// The micro stage of a shear run (cmd_micro.cpp), also run at the end of `shear`.
 struct MicroOptions {

@@ -1,4 +1,4 @@
-// shearperm command line: one CLI11 subcommand per file (DESIGN.md, "Command line").
+// shearperm command line: one CLI11 subcommand per file (docs/cli.md).
 // Exit codes: 0 success, 2 bad input (one line on stderr), 1 any other failure.
 #include <iostream>
 #include <vector>
@@ -10,15 +10,12 @@
 
 int main(int argc, char** argv) {
   using namespace shearperm;
-  CLI::App root{"shearperm: DEM -> voxel images -> pore morphology -> permeability (see DESIGN.md)"};
+  CLI::App root{"shearperm: DEM -> voxel images -> pore morphology -> permeability (docs/cli.md)"};
   root.require_subcommand(1);
   root.fallthrough();  // global options may follow the subcommand
   app::GlobalOptions global;
   root.add_option("--threads", global.threads, "OpenMP threads (default: all cores)")->check(CLI::NonNegativeNumber);
   root.add_flag("--quiet", global.quiet, "no progress output on stderr");
-  root.failure_message([](const CLI::App*, const CLI::Error& e) {
-    return std::string("shearperm: ") + e.what() + " (see --help)\n";
-  });
 
   std::vector<app::Subcommand> subcommands{
       app::add_voxelize(root, global),
@@ -30,9 +27,20 @@ int main(int argc, char** argv) {
       app::add_foam(root, global),
       app::add_shear(root, global),
       app::add_micro(root, global),
+      app::add_crosscheck_yade(root, global),
   };
 
-  CLI11_PARSE(root, argc, argv);
+  try {
+    root.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return root.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return root.exit(e);
+  } catch (const CLI::ParseError& e) {
+    // bad arguments are bad input: one line, exit 2 (the contract), not CLI11's own codes
+    std::cerr << "shearperm: " << e.what() << " (see --help)\n";
+    return 2;
+  }
   if (global.threads > 0) omp_set_num_threads(global.threads);
   try {
     for (auto& sc : subcommands)

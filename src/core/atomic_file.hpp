@@ -1,5 +1,5 @@
 #pragma once
-// Atomic writes (DESIGN.md, "Data flow and files"): content goes to a temporary file beside the
+// Atomic writes (docs/formats.md): content goes to a temporary file beside the
 // target, then a rename replaces the target, so an interrupted run never leaves a half-written file.
 #include <filesystem>
 #include <functional>

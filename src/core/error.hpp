@@ -1,6 +1,6 @@
 #pragma once
 // Errors for bad input: every one carries where (file, line) and what to do, and the command line
-// prints it as a single line on stderr before exiting non-zero (DESIGN.md, "Command line").
+// prints it as a single line on stderr before exiting non-zero (docs/cli.md).
 #include <stdexcept>
 #include <string>
 

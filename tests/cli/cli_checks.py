@@ -1,4 +1,4 @@
-"""Shared check of the command-line error contract (DESIGN.md): a failed run exits non-zero and
+"""Shared check of the command-line error contract (docs/cli.md): a failed run exits non-zero and
 prints exactly one line on stderr, which names what it must."""
 
 

@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """Bad input to the command line: one clear line on stderr naming the file, a non-zero exit, and no
-output file left behind (DESIGN.md, "Command line"). Run by ctest with the shearperm binary as argument."""
+output file left behind (docs/cli.md). Run by ctest with the shearperm binary as argument."""
 import json
 import os
 import subprocess

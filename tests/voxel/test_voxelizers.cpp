@@ -12,7 +12,7 @@ using namespace shearperm::voxel;
 
 namespace {
 
-/// Every voxel tested against every sphere: the definition in DESIGN.md, no ranges, no pruning.
+/// Every voxel tested against every sphere: the definition in docs/formats.md, no ranges, no pruning.
 Image brute_force(const std::vector<Sphere>& spheres, const VoxelGrid& g) {
   Image img(g);
   for (std::int64_t k = 0; k < g.n[2]; ++k)
