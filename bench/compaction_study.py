@@ -5,9 +5,14 @@ distributions (smaller D10 at the same D50) to show which PSD the paper's porosi
 Beside each PSD: the random close packing that Desmond & Weeks (2014, PRE 90:022204, their Eq. 5 fit
 of frictionless packings) give for its polydispersity and skewness, an independent estimate.
 
+The approach's rate is the servo's, gain x (relative stress error), capped at the quasi-static rate
+of the inertial number: the table gives the largest rate it can reach (the cap, or the gain if
+lower) and its inertial number at the target stress.
+
 Usage: /usr/bin/python3 bench/compaction_study.py BUILD [SCENE] [--rates 4e-3,1e-3,2.5e-4]
-       [--d10 0.754e-3,0.6e-3,0.5e-3] [--threads 1] [--out bench-out/compaction]
-Writes OUT/rates.csv and OUT/psd.csv and prints two Markdown tables. Runs are cached in OUT/ (a
+       [--d10 0.754e-3,0.6e-3,0.5e-3] [--seeds 1,2,3] [--threads 1] [--out bench-out/compaction]
+Writes OUT/rates.csv, OUT/psd.csv and OUT/seeds.csv and prints Markdown tables (--seeds: the
+sample-to-sample scatter of porosity and coordination over seeds of the same scene). Runs are cached in OUT/ (a
 run directory with compaction.json is not run again)."""
 import argparse
 import csv
@@ -22,6 +27,7 @@ ap.add_argument("build")
 ap.add_argument("scene", nargs="?", default="scenes/default.toml")
 ap.add_argument("--rates", default="4e-3,1e-3,2.5e-4")
 ap.add_argument("--d10", default="")
+ap.add_argument("--seeds", default="", help="seeds of the scene for the sample-to-sample scatter, e.g. 1,2,3,4,5,6")
 ap.add_argument("--threads", default="1")
 ap.add_argument("--out", default="bench-out/compaction")
 args = ap.parse_args()
@@ -63,17 +69,22 @@ def write(name, rows):
 rates = []
 for i in [float(x) for x in args.rates.split(",") if x]:
     c = compaction(f"rate_{i:g}", [f"compaction.inertial_number={i!r}"])
-    rates.append({"inertial_number": i, "quasi_static_rate": c["quasi_static_rate"], "grains": c["grains"], "porosity": c["porosity"],
+    scene = json.load(open(os.path.join(args.out, f"rate_{i:g}", "scene.json")))
+    # the approach's largest rate: the cap, or the servo's gain (its rate at a 100% stress error) if lower
+    largest = min(c["quasi_static_rate"], scene["compaction"]["gain"])
+    to_inertial = scene["packing"]["d50"] * math.sqrt(scene["material"]["density"] / scene["compaction"]["mean_stress"])
+    rates.append({"inertial_number": i, "quasi_static_rate": c["quasi_static_rate"], "largest_rate": largest,
+                  "largest_inertial_number": largest * to_inertial, "grains": c["grains"], "porosity": c["porosity"],
                   "coordination": c["coordination"], "mechanical_coordination": c["mechanical_coordination"],
                   "rattler_fraction": c["rattler_fraction"], "unbalanced_force": c["unbalanced_force"], "kinetic_to_elastic": c["kinetic_to_elastic"],
                   "stress_anisotropy": c["stress_anisotropy"], "steps": c["steps"], "approach_steps": c["phase_steps"]["approach"],
                   "relax_steps": c["phase_steps"]["relax"], "wall_s": c["wall_s"]})
 if rates:
     write("rates.csv", rates)
-    print("| inertial number I | rate (1/s) | porosity | coordination | mechanical coordination | rattlers | unbalanced force | kinetic/elastic | steps (approach / relax) | wall s |")
+    print("| cap: inertial number I | largest approach rate (1/s) and its I | porosity | coordination | mechanical coordination | rattlers | unbalanced force | kinetic/elastic | steps (approach / relax) | wall s |")
     print("|---|---|---|---|---|---|---|---|---|---|")
     for r in rates:
-        print(f"| {r['inertial_number']:g} | {r['quasi_static_rate']:.2f} | {r['porosity']:.4f} | {r['coordination']:.3f} | {r['mechanical_coordination']:.3f} | "
+        print(f"| {r['inertial_number']:g} | {r['largest_rate']:.1f} ({r['largest_inertial_number']:.1e}) | {r['porosity']:.4f} | {r['coordination']:.3f} | {r['mechanical_coordination']:.3f} | "
               f"{100 * r['rattler_fraction']:.1f}% | {r['unbalanced_force']:.1e} | {r['kinetic_to_elastic']:.1e} | "
               f"{r['steps']} ({r['approach_steps']} / {r['relax_steps']}) | {r['wall_s']:.0f} |")
     por = [r["porosity"] for r in rates]
@@ -95,3 +106,21 @@ if psd:
     for r in psd:
         print(f"| {1e3 * r['d10']:.3f} | {r['cu']:.2f} | {r['grains']} | {r['porosity']:.4f} | {r['rcp_porosity_desmond_weeks']:.4f} | "
               f"{r['coordination']:.3f} | {r['mechanical_coordination']:.3f} |")
+
+seeds = []
+for seed in [int(x) for x in args.seeds.split(",") if x]:
+    c = compaction(f"seed_{seed}", [f"packing.seed={seed}"])
+    seeds.append({"seed": seed, "grains": c["grains"], "porosity": c["porosity"], "coordination": c["coordination"],
+                  "mechanical_coordination": c["mechanical_coordination"], "steps": c["steps"], "wall_s": c["wall_s"]})
+if seeds:
+    write("seeds.csv", seeds)
+
+    def spread(key):
+        v = [r[key] for r in seeds]
+        mean = sum(v) / len(v)
+        return mean, math.sqrt(sum((x - mean) ** 2 for x in v) / max(1, len(v) - 1))
+
+    print("\n| seeds | grains | porosity mean (σ) | coordination mean (σ) | mechanical coordination mean (σ) |")
+    print("|---|---|---|---|---|")
+    (pm, ps), (zm, zs), (mm, ms) = spread("porosity"), spread("coordination"), spread("mechanical_coordination")
+    print(f"| {len(seeds)} | {seeds[0]['grains']} | {pm:.4f} ({ps:.4f}) | {zm:.3f} ({zs:.3f}) | {mm:.3f} ({ms:.3f}) |")

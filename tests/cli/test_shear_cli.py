@@ -1,8 +1,7 @@
 """`shearperm shear` and `shearperm micro` on the command line, on tests/shear/small.toml (~2200 grains,
 sheared to 12%): the compaction reaches static equilibrium at 416 kPa (unbalanced force, kinetic
 energy, each normal stress, an isostatic network) and writes sparse.csv and scene.json, the sample dilates and its stress
-ratio peaks above the residual, the servo holds sigma_yy, snapshots and band.json are written; a run
-killed after a checkpoint and continued with --resume writes the same history (wall time aside);
+ratio peaks above the residual, the servo holds sigma_yy, snapshots and band.json are written;
 bad scenes get one line naming the file and line, a non-zero exit and no summary.
 Run by ctest with the shearperm binary as argument."""
 import csv
@@ -10,11 +9,9 @@ import json
 import math
 import os
 import shutil
-import signal
 import subprocess
 import sys
 import tempfile
-import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from cli_checks import one_line_failure  # noqa: E402
@@ -112,35 +109,6 @@ else:
     res = run("micro", out, "--from", "0.04", "--to", "0.06")
     if res.returncode != 0 or abs(json.loads(res.stdout)["strain_to"] - 0.06) > 1e-3:
         failures.append(f"micro --from 0.04 --to 0.06: {res.stderr or res.stdout[:200]}")
-
-# --resume: killed once a checkpoint exists, continued; same history as an uninterrupted run
-env = dict(os.environ, OMP_NUM_THREADS="1")
-short = ("--set", "shear.strain=0.03", "--set", "run.checkpoint_every=3000")
-ref = os.path.join(work, "ref")
-res = run("shear", small, "-o", ref, *short, env=env)
-killed = os.path.join(work, "killed")
-proc = subprocess.Popen([binary, "shear", small, "-o", killed, *short], env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-deadline = time.time() + 300
-while time.time() < deadline and not os.path.exists(os.path.join(killed, "checkpoint.bin")) and proc.poll() is None:
-    time.sleep(0.01)
-time.sleep(0.5)  # let it run on past the checkpoint
-proc.send_signal(signal.SIGKILL)
-proc.wait()
-if res.returncode != 0 or not os.path.exists(os.path.join(killed, "checkpoint.bin")):
-    failures.append(f"resume test: reference run rc {res.returncode}, checkpoint present {os.path.exists(os.path.join(killed, 'checkpoint.bin'))}")
-else:
-    res = run("shear", small, "-o", killed, *short, "--resume", env=env)
-    if res.returncode != 0:
-        failures.append(f"--resume failed: {res.stderr}")
-    else:
-        a, b = history(os.path.join(ref, "history.csv")), history(os.path.join(killed, "history.csv"))
-        strip = lambda rows: [{k: v for k, v in r.items() if k != "wall_s"} for r in rows]
-        if strip(a) != strip(b):
-            failures.append(f"resumed history differs ({len(a)} vs {len(b)} rows)")
-        if open(os.path.join(ref, "snapshots", "strain_0.020.csv")).read() != open(os.path.join(killed, "snapshots", "strain_0.020.csv")).read():
-            failures.append("resumed snapshot at 2% differs")
-        if os.path.exists(os.path.join(killed, "checkpoint.bin")):
-            failures.append("checkpoint left after the run completed")
 
 shutil.rmtree(work, ignore_errors=True)
 if failures:

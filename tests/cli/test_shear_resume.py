@@ -1,0 +1,69 @@
+"""`shearperm shear --resume`: a run killed once a checkpoint exists and continued writes the same
+history (wall time aside) and the same snapshot as an uninterrupted run, and removes its checkpoint.
+On a 565-grain box cut from tests/shear/small.toml with looser compaction stopping tests (the
+resume path does not depend on how well the packing is relaxed, and three full compactions of the
+small scene would cost minutes). Run by ctest with the shearperm binary as argument."""
+import csv
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+
+binary = sys.argv[1]
+here = os.path.dirname(os.path.abspath(__file__))
+small = os.path.join(here, "..", "shear", "small.toml")
+work = tempfile.mkdtemp(prefix="shearperm-resume-")
+failures = []
+env = dict(os.environ, OMP_NUM_THREADS="1")
+box = ("--set", "packing.size=[6e-3,10e-3,6e-3]",
+       "--set", "compaction.max_unbalanced=1e-2", "--set", "compaction.max_kinetic_to_elastic=1e-4",
+       "--set", "compaction.hold_steps=200",
+       "--set", "shear.strain=0.03", "--set", "run.checkpoint_every=2000")
+
+
+def run(*args):
+    return subprocess.run([binary, *args], capture_output=True, text=True, timeout=600, env=env)
+
+
+def history(path):
+    with open(path) as f:
+        return [{k: v for k, v in r.items() if k != "wall_s"}
+                for r in csv.DictReader(l for l in f if not l.startswith("#"))]
+
+
+ref = os.path.join(work, "ref")
+res = run("shear", small, "-o", ref, *box)
+killed = os.path.join(work, "killed")
+proc = subprocess.Popen([binary, "shear", small, "-o", killed, *box], env=env,
+                        stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+checkpoint = os.path.join(killed, "checkpoint.bin")
+deadline = time.time() + 300
+while time.time() < deadline and not os.path.exists(checkpoint) and proc.poll() is None:
+    time.sleep(0.005)
+proc.send_signal(signal.SIGKILL)
+proc.wait()
+if res.returncode != 0 or not os.path.exists(checkpoint):
+    failures.append(f"reference run rc {res.returncode} ({res.stderr.strip()[-200:]}), "
+                    f"checkpoint present {os.path.exists(checkpoint)}")
+else:
+    res = run("shear", small, "-o", killed, *box, "--resume")
+    if res.returncode != 0:
+        failures.append(f"--resume failed: {res.stderr}")
+    else:
+        a, b = history(os.path.join(ref, "history.csv")), history(os.path.join(killed, "history.csv"))
+        if a != b:
+            failures.append(f"resumed history differs ({len(a)} vs {len(b)} rows)")
+        snapshot = os.path.join("snapshots", "strain_0.020.csv")
+        if open(os.path.join(ref, snapshot)).read() != open(os.path.join(killed, snapshot)).read():
+            failures.append("resumed snapshot at 2% differs")
+        if os.path.exists(checkpoint):
+            failures.append("checkpoint left after the run completed")
+
+shutil.rmtree(work, ignore_errors=True)
+if failures:
+    print("\n".join(failures))
+    sys.exit(1)
+print("shear --resume: all checks passed")
