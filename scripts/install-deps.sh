@@ -10,6 +10,7 @@ packages=(
   # C++ libraries (all header or -dev packages from Debian)
   libeigen3-dev libcgal-dev libgmp-dev libmpfr-dev
   libopenvdb-dev libtbb-dev libblosc-dev libboost-iostreams-dev libimath-dev
+  libboost-dev  # Boost.Math: Student t quantiles of the Kozeny-Carman confidence bounds
   libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libfmt-dev
   # Python helpers (report, cross-check scripts) use Debian's python3 at /usr/bin/python3

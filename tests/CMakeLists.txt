@@ -26,6 +26,8 @@ shearperm_gtest(test_core SOURCES core/test_grain_size.cpp LIBS shearperm_core)
 
 shearperm_gtest(test_micro SOURCES micro/test_micro.cpp micro/test_profiles.cpp LIBS shearperm_micro shearperm_dem)
 
+shearperm_gtest(test_upscale SOURCES upscale/test_darcy_fem.cpp upscale/test_kozeny_carman.cpp LIBS shearperm_upscale)
+
 # Python scripts run on the shearperm binary (Debian's python3, see SHEARPERM_PYTHON)
 function(shearperm_script_test name script label timeout)
   # scripts are named relative to tests/, wherever the call is
@@ -44,5 +46,10 @@ shearperm_script_test(shear.inertial_number shear/check_inertial_number.py slow 
 add_subdirectory(yade)
 # OpenFOAM simpleFoam on the voxel pore meshes: analytic duct, and the LBM on the same images
 shearperm_script_test(crosscheck.openfoam foam/crosscheck_openfoam.py crosscheck 600)
+# upscale and fit-kc on the command line: Kozeny-Carman against scipy, bad fields and data get one line and exit 2
+shearperm_script_test(cli.upscale upscale/test_upscale_cli.py unit 120)
+# OpenFOAM Darcy flow (simpleFoam + DarcyForchheimer per unit cell) against `shearperm upscale` (Q1 FEM)
+shearperm_script_test(crosscheck.openfoam_darcy upscale/crosscheck_openfoam_darcy.py crosscheck 120)
+set_tests_properties(crosscheck.openfoam_darcy PROPERTIES SKIP_RETURN_CODE 77)
 # Euler numbers against scikit-image (Debian python3-skimage) on images the CLI wrote
 shearperm_script_test(crosscheck.skimage_euler voxel/crosscheck_skimage.py crosscheck 300)

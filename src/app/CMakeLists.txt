@@ -11,7 +11,8 @@ add_executable(shearperm
   cmd_shear.cpp
   cmd_micro.cpp
   cmd_crosscheck_yade.cpp
+  cmd_upscale.cpp
   shear_output.cpp
   checkpoint_file.cpp)
-target_link_libraries(shearperm PRIVATE shearperm_voxel shearperm_lbm shearperm_dem shearperm_micro shearperm_foam shearperm_core CLI11::CLI11 OpenMP::OpenMP_CXX)
+target_link_libraries(shearperm PRIVATE shearperm_voxel shearperm_lbm shearperm_dem shearperm_micro shearperm_upscale shearperm_foam shearperm_core CLI11::CLI11 OpenMP::OpenMP_CXX)
 target_compile_definitions(shearperm PRIVATE SHEARPERM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")  # crosscheck-yade finds yade_scripts/ here

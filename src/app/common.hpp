@@ -41,6 +41,8 @@ Subcommand add_foam(CLI::App& root, const GlobalOptions& global);
 Subcommand add_shear(CLI::App& root, const GlobalOptions& global);
 Subcommand add_micro(CLI::App& root, const GlobalOptions& global);
 Subcommand add_crosscheck_yade(CLI::App& root, const GlobalOptions& global);
+Subcommand add_upscale(CLI::App& root, const GlobalOptions& global);
+Subcommand add_fit_kc(CLI::App& root, const GlobalOptions& global);
 
 /// The micro stage of a shear run (cmd_micro.cpp), also run at the end of `shear`.
 struct MicroOptions {

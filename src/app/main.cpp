@@ -28,6 +28,8 @@ int main(int argc, char** argv) {
       app::add_shear(root, global),
       app::add_micro(root, global),
       app::add_crosscheck_yade(root, global),
+      app::add_upscale(root, global),
+      app::add_fit_kc(root, global),
   };
 
   try {
