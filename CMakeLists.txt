@@ -44,6 +44,7 @@ add_subdirectory(lbm)
 add_subdirectory(src/dem)
 add_subdirectory(src/micro)
 add_subdirectory(src/upscale)
+add_subdirectory(src/pipeline)
 add_subdirectory(openfoam_case)
 add_subdirectory(src/app)
 

@@ -28,6 +28,8 @@ shearperm_gtest(test_micro SOURCES micro/test_micro.cpp micro/test_profiles.cpp 
 
 shearperm_gtest(test_upscale SOURCES upscale/test_darcy_fem.cpp upscale/test_kozeny_carman.cpp LIBS shearperm_upscale)
 
+shearperm_gtest(test_pipeline SOURCES pipeline/test_pipeline.cpp LIBS shearperm_pipeline)
+
 # Python scripts run on the shearperm binary (Debian's python3, see SHEARPERM_PYTHON)
 function(shearperm_script_test name script label timeout)
   # scripts are named relative to tests/, wherever the call is
@@ -48,6 +50,8 @@ add_subdirectory(yade)
 shearperm_script_test(crosscheck.openfoam foam/crosscheck_openfoam.py crosscheck 600)
 # upscale and fit-kc on the command line: Kozeny-Carman against scipy, bad fields and data get one line and exit 2
 shearperm_script_test(cli.upscale upscale/test_upscale_cli.py unit 120)
+# the campaign on tests/pipeline/tiny.toml: finite headline numbers, the stage cache, resume after SIGKILL, bad input
+shearperm_script_test(cli.reproduce pipeline/test_reproduce_cli.py unit 900)
 # OpenFOAM Darcy flow (simpleFoam + DarcyForchheimer per unit cell) against `shearperm upscale` (Q1 FEM)
 shearperm_script_test(crosscheck.openfoam_darcy upscale/crosscheck_openfoam_darcy.py crosscheck 120)
 set_tests_properties(crosscheck.openfoam_darcy PROPERTIES SKIP_RETURN_CODE 77)

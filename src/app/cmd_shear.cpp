@@ -27,12 +27,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct ShearOptions {
-  std::string scene, output;
-  std::vector<std::string> overrides;
-  bool resume = false, compaction_only = false;
-};
-
 struct Progress {
   bool on = false;
   void operator()(const std::string& line) const {
@@ -206,6 +200,131 @@ nlohmann::json strength(const fs::path& history_path, double final_strain) {
 
 }  // namespace
 
+nlohmann::json run_shear(const ShearOptions& opt, bool quiet) {
+  const auto start = std::chrono::steady_clock::now();
+  const dem::ShearScene sc = dem::load_shear_scene(opt.scene, opt.overrides);
+  const fs::path run(opt.output);
+  std::error_code ec;
+  fs::create_directories(run, ec);
+  if (ec) throw InputError(run.string(), 0, "cannot create the run directory: " + ec.message(), "choose a writable -o");
+  const Progress progress{!quiet && ::isatty(STDERR_FILENO) == 1};
+  const std::uint64_t print = run_fingerprint(opt.scene, opt.overrides, omp_get_max_threads());
+  const fs::path checkpoint = run / "checkpoint.bin", history_path = run / "history.csv";
+  const bool resuming = opt.resume && fs::exists(checkpoint);
+
+  nlohmann::json compaction;
+  if (!resuming) {
+    try {
+      compaction = compact(sc, opt.overrides, run, progress);
+    } catch (const std::invalid_argument& e) {
+      throw InputError(sc.source, 0, e.what());
+    }
+    write_file_atomic(run / "compaction.json", [&](std::ostream& os) { os << compaction.dump(1) << "\n"; });
+    if (opt.compaction_only) {
+      compaction["run"] = run.string();
+      return compaction;
+    }
+  } else {
+    std::ifstream in(run / "compaction.json");
+    compaction = nlohmann::json::parse(in, nullptr, false);
+  }
+  auto [grains, cell] = read_compacted(run / "packing.csv", sc);
+  std::unique_ptr<dem::SimpleShear> shear;
+  try {
+    shear = std::make_unique<dem::SimpleShear>(grains, std::vector<dem::Material>{sc.material}, cell, sc.settings, sc.shear);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(sc.source, 0, e.what());
+  }
+  dem::SimpleShear& sh = *shear;
+  const double rate_dt = sc.shear.shear_rate * sh.world().dt();  // strain per step
+  const long history_every = sc.history_every > 0 ? sc.history_every : std::max(1L, std::lround(1e-3 / rate_dt));
+  const long checkpoint_every = sc.checkpoint_every > 0 ? sc.checkpoint_every : std::max(1L, std::lround(1e-2 / rate_dt));
+  const std::string meta = "# vertical_stress: " + std::to_string(sc.shear.vertical_stress) + "\n# shear_rate: " + std::to_string(sc.shear.shear_rate) + "\n";
+
+  std::string history;
+  Checkpoint state;
+  if (resuming) {
+    state = load_checkpoint(checkpoint, sh, print);
+    std::ifstream in(history_path, std::ios::binary);
+    history.assign(static_cast<std::size_t>(state.history_bytes), '\0');
+    if (!in.read(history.data(), static_cast<std::streamsize>(state.history_bytes)))
+      throw InputError(history_path.string(), 0, "shorter than the checkpoint recorded", "delete the run directory to start afresh");
+  } else {
+    const bool settled = sh.settle(sc.settle_tolerance, sc.settle_hold, 50 * sc.settle_hold + 100000);
+    if (!settled) throw RuntimeError(sc.source + ": the vertical servo did not settle the platen; lower shear.servo_gain");
+    IntervalMean start_row;
+    history = meta + history_header() + history_row(sh, start_row, 0.0);
+    write_snapshot(run, sh, 0.0, sc.psd.d50);
+    state.next_snapshot = 1;
+  }
+  const auto loop_start = std::chrono::steady_clock::now();
+  const long first_step = sh.world().steps();
+  const auto wall = [&] { return state.wall_before + seconds_since(start); };
+  const auto label = [&](std::int64_t k) { return static_cast<double>(k) * sc.snapshot_every; };
+  // rows are means over their interval (IntervalMean); checkpoints follow a row, so that no
+  // partial interval needs saving
+  const long sample_every = std::max(1L, history_every / 10);
+  IntervalMean interval;
+  long last_checkpoint = sh.shear_steps();
+  while (sh.strain() < sc.final_strain) {
+    sh.step();
+    const long step = sh.shear_steps();
+    if (step % 1000 == 0) {
+      try {
+        sh.world().check_stability();
+      } catch (const std::runtime_error& e) {
+        throw RuntimeError(sc.source + ": " + e.what());
+      }
+    }
+    interval.add_platen(sh.platen_normal_stress(), sh.platen_shear_stress());
+    if (step % sample_every == 0) interval.add(measure(sh));
+    const bool snapshot = sh.strain() >= label(state.next_snapshot) - 1e-12 && label(state.next_snapshot) <= sc.final_strain + 1e-12;
+    const bool row = step % history_every == 0 || snapshot || sh.strain() >= sc.final_strain;
+    if (row) history += history_row(sh, interval, wall());
+    if (snapshot) write_snapshot(run, sh, label(state.next_snapshot++), sc.psd.d50);
+    if (row && step - last_checkpoint >= checkpoint_every && sh.strain() < sc.final_strain) {
+      write_file_atomic(history_path, [&](std::ostream& os) { os << history; });
+      Checkpoint c = state;
+      c.history_bytes = history.size();
+      c.wall_before = wall();
+      save_checkpoint(checkpoint, sh, print, c);
+      last_checkpoint = step;
+    }
+    if (step % 500 == 0)
+      progress("shear: strain " + std::to_string(sh.strain()).substr(0, 6) + " of " + std::to_string(sc.final_strain).substr(0, 5) + ", step " +
+               std::to_string(step));
+  }
+  progress.done();
+  const double loop_s = seconds_since(loop_start);
+  write_file_atomic(history_path, [&](std::ostream& os) { os << history; });
+  const long steps_run = sh.world().steps() - first_step;
+  nlohmann::json summary = {{"scene", sc.source},
+                            {"grains", sh.world().particles().size()},
+                            {"compaction", compaction},
+                            {"dt", sh.world().dt()},
+                            {"critical_step", sh.world().critical_step()},
+                            {"inertial_number", sc.inertial_number},
+                            {"shear_rate", sc.shear.shear_rate},
+                            {"initial_height", sh.initial_height()},
+                            {"final_strain", sh.strain()},
+                            {"shear_steps", sh.shear_steps()},
+                            {"strength", strength(history_path, sc.final_strain)},
+                            {"wall_s", wall()},
+                            {"shear_loop_s", loop_s},
+                            {"seconds_per_step", steps_run > 0 ? loop_s / static_cast<double>(steps_run) : 0.0},
+                            {"particle_steps_per_s", loop_s > 0 ? static_cast<double>(sh.world().particles().size() * static_cast<std::size_t>(steps_run)) / loop_s : 0.0},
+                            {"threads", omp_get_max_threads()}};
+  try {
+    summary["band"] = analyse_shear_run(run, MicroOptions{});
+  } catch (const std::exception& e) {
+    summary["band"] = {{"error", e.what()}};  // too small an assembly or too little strain: the shear results still stand
+  }
+  write_file_atomic(run / "summary.json", [&](std::ostream& os) { os << summary.dump(1) << "\n"; });
+  fs::remove(checkpoint, ec);
+  summary["run"] = run.string();
+  return summary;
+}
+
 Subcommand add_shear(CLI::App& root, const GlobalOptions& global) {
   auto opt = std::make_shared<ShearOptions>();
   CLI::App* cmd = root.add_subcommand("shear", "the paper's simple shear test: packing, compaction, platens, shear, snapshots, band");
@@ -214,131 +333,7 @@ Subcommand add_shear(CLI::App& root, const GlobalOptions& global) {
   cmd->add_option("--set", opt->overrides, "override a scene key, e.g. --set shear.strain=0.1");
   cmd->add_flag("--compaction-only", opt->compaction_only, "stop after the compaction (RUN/sparse.csv, scene.json, compaction.json, packing.csv)");
   cmd->add_flag("--resume", opt->resume, "continue from RUN/checkpoint.bin (same scene, --set and threads): the same history as an uninterrupted run");
-  return {cmd, [opt, &global] {
-    const auto start = std::chrono::steady_clock::now();
-    const dem::ShearScene sc = dem::load_shear_scene(opt->scene, opt->overrides);
-    const fs::path run(opt->output);
-    std::error_code ec;
-    fs::create_directories(run, ec);
-    if (ec) throw InputError(run.string(), 0, "cannot create the run directory: " + ec.message(), "choose a writable -o");
-    const Progress progress{!global.quiet && ::isatty(STDERR_FILENO) == 1};
-    const std::uint64_t print = run_fingerprint(opt->scene, opt->overrides, omp_get_max_threads());
-    const fs::path checkpoint = run / "checkpoint.bin", history_path = run / "history.csv";
-    const bool resuming = opt->resume && fs::exists(checkpoint);
-
-    nlohmann::json compaction;
-    if (!resuming) {
-      try {
-        compaction = compact(sc, opt->overrides, run, progress);
-      } catch (const std::invalid_argument& e) {
-        throw InputError(sc.source, 0, e.what());
-      }
-      write_file_atomic(run / "compaction.json", [&](std::ostream& os) { os << compaction.dump(1) << "\n"; });
-      if (opt->compaction_only) {
-        compaction["run"] = run.string();
-        emit_json(compaction, "");
-        return;
-      }
-    } else {
-      std::ifstream in(run / "compaction.json");
-      compaction = nlohmann::json::parse(in, nullptr, false);
-    }
-    auto [grains, cell] = read_compacted(run / "packing.csv", sc);
-    std::unique_ptr<dem::SimpleShear> shear;
-    try {
-      shear = std::make_unique<dem::SimpleShear>(grains, std::vector<dem::Material>{sc.material}, cell, sc.settings, sc.shear);
-    } catch (const std::invalid_argument& e) {
-      throw InputError(sc.source, 0, e.what());
-    }
-    dem::SimpleShear& sh = *shear;
-    const double rate_dt = sc.shear.shear_rate * sh.world().dt();  // strain per step
-    const long history_every = sc.history_every > 0 ? sc.history_every : std::max(1L, std::lround(1e-3 / rate_dt));
-    const long checkpoint_every = sc.checkpoint_every > 0 ? sc.checkpoint_every : std::max(1L, std::lround(1e-2 / rate_dt));
-    const std::string meta = "# vertical_stress: " + std::to_string(sc.shear.vertical_stress) + "\n# shear_rate: " + std::to_string(sc.shear.shear_rate) + "\n";
-
-    std::string history;
-    Checkpoint state;
-    if (resuming) {
-      state = load_checkpoint(checkpoint, sh, print);
-      std::ifstream in(history_path, std::ios::binary);
-      history.assign(static_cast<std::size_t>(state.history_bytes), '\0');
-      if (!in.read(history.data(), static_cast<std::streamsize>(state.history_bytes)))
-        throw InputError(history_path.string(), 0, "shorter than the checkpoint recorded", "delete the run directory to start afresh");
-    } else {
-      const bool settled = sh.settle(sc.settle_tolerance, sc.settle_hold, 50 * sc.settle_hold + 100000);
-      if (!settled) throw RuntimeError(sc.source + ": the vertical servo did not settle the platen; lower shear.servo_gain");
-      IntervalMean start_row;
-      history = meta + history_header() + history_row(sh, start_row, 0.0);
-      write_snapshot(run, sh, 0.0, sc.psd.d50);
-      state.next_snapshot = 1;
-    }
-    const auto loop_start = std::chrono::steady_clock::now();
-    const long first_step = sh.world().steps();
-    const auto wall = [&] { return state.wall_before + seconds_since(start); };
-    const auto label = [&](std::int64_t k) { return static_cast<double>(k) * sc.snapshot_every; };
-    // rows are means over their interval (IntervalMean); checkpoints follow a row, so that no
-    // partial interval needs saving
-    const long sample_every = std::max(1L, history_every / 10);
-    IntervalMean interval;
-    long last_checkpoint = sh.shear_steps();
-    while (sh.strain() < sc.final_strain) {
-      sh.step();
-      const long step = sh.shear_steps();
-      if (step % 1000 == 0) {
-        try {
-          sh.world().check_stability();
-        } catch (const std::runtime_error& e) {
-          throw RuntimeError(sc.source + ": " + e.what());
-        }
-      }
-      interval.add_platen(sh.platen_normal_stress(), sh.platen_shear_stress());
-      if (step % sample_every == 0) interval.add(measure(sh));
-      const bool snapshot = sh.strain() >= label(state.next_snapshot) - 1e-12 && label(state.next_snapshot) <= sc.final_strain + 1e-12;
-      const bool row = step % history_every == 0 || snapshot || sh.strain() >= sc.final_strain;
-      if (row) history += history_row(sh, interval, wall());
-      if (snapshot) write_snapshot(run, sh, label(state.next_snapshot++), sc.psd.d50);
-      if (row && step - last_checkpoint >= checkpoint_every && sh.strain() < sc.final_strain) {
-        write_file_atomic(history_path, [&](std::ostream& os) { os << history; });
-        Checkpoint c = state;
-        c.history_bytes = history.size();
-        c.wall_before = wall();
-        save_checkpoint(checkpoint, sh, print, c);
-        last_checkpoint = step;
-      }
-      if (step % 500 == 0)
-        progress("shear: strain " + std::to_string(sh.strain()).substr(0, 6) + " of " + std::to_string(sc.final_strain).substr(0, 5) + ", step " +
-                 std::to_string(step));
-    }
-    progress.done();
-    const double loop_s = seconds_since(loop_start);
-    write_file_atomic(history_path, [&](std::ostream& os) { os << history; });
-    const long steps_run = sh.world().steps() - first_step;
-    nlohmann::json summary = {{"scene", sc.source},
-                              {"grains", sh.world().particles().size()},
-                              {"compaction", compaction},
-                              {"dt", sh.world().dt()},
-                              {"critical_step", sh.world().critical_step()},
-                              {"inertial_number", sc.inertial_number},
-                              {"shear_rate", sc.shear.shear_rate},
-                              {"initial_height", sh.initial_height()},
-                              {"final_strain", sh.strain()},
-                              {"shear_steps", sh.shear_steps()},
-                              {"strength", strength(history_path, sc.final_strain)},
-                              {"wall_s", wall()},
-                              {"shear_loop_s", loop_s},
-                              {"seconds_per_step", steps_run > 0 ? loop_s / static_cast<double>(steps_run) : 0.0},
-                              {"particle_steps_per_s", loop_s > 0 ? static_cast<double>(sh.world().particles().size() * static_cast<std::size_t>(steps_run)) / loop_s : 0.0},
-                              {"threads", omp_get_max_threads()}};
-    try {
-      summary["band"] = analyse_shear_run(run, MicroOptions{});
-    } catch (const std::exception& e) {
-      summary["band"] = {{"error", e.what()}};  // too small an assembly or too little strain: the shear results still stand
-    }
-    write_file_atomic(run / "summary.json", [&](std::ostream& os) { os << summary.dump(1) << "\n"; });
-    fs::remove(checkpoint, ec);
-    summary["run"] = run.string();
-    emit_json(summary, "");
-  }};
+  return {cmd, [opt, &global] { emit_json(run_shear(*opt, global.quiet), ""); }};
 }
 
 }  // namespace shearperm::app

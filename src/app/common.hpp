@@ -43,6 +43,16 @@ Subcommand add_micro(CLI::App& root, const GlobalOptions& global);
 Subcommand add_crosscheck_yade(CLI::App& root, const GlobalOptions& global);
 Subcommand add_upscale(CLI::App& root, const GlobalOptions& global);
 Subcommand add_fit_kc(CLI::App& root, const GlobalOptions& global);
+Subcommand add_reproduce(CLI::App& root, const GlobalOptions& global);
+
+/// `shearperm shear` (cmd_shear.cpp): the simple shear run into `output`; returns summary.json's
+/// object (compaction.json's with compaction_only). Throws InputError for bad scenes.
+struct ShearOptions {
+  std::string scene, output;
+  std::vector<std::string> overrides;
+  bool resume = false, compaction_only = false;
+};
+nlohmann::json run_shear(const ShearOptions& options, bool quiet);
 
 /// The micro stage of a shear run (cmd_micro.cpp), also run at the end of `shear`.
 struct MicroOptions {

@@ -30,6 +30,7 @@ int main(int argc, char** argv) {
       app::add_crosscheck_yade(root, global),
       app::add_upscale(root, global),
       app::add_fit_kc(root, global),
+      app::add_reproduce(root, global),
   };
 
   try {

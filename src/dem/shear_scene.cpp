@@ -91,7 +91,8 @@ PeriodicBox ShearScene::sparse_cell() const {
 ShearScene load_shear_scene(const std::filesystem::path& path, const std::vector<std::string>& overrides) {
   const Reader rd{path.string()};
   const toml::table root = scene_toml::parse_with_overrides(path, overrides);
-  rd.only_keys(root, "top level", {"material", "packing", "compaction", "shear", "run"});
+  // [campaign] belongs to `shearperm reproduce` (pipeline/campaign_settings), which checks it
+  rd.only_keys(root, "top level", {"material", "packing", "compaction", "shear", "run", "campaign"});
   ShearScene s;
   s.source = path.string();
   s.settings.safety = 0.3;

@@ -1,0 +1,452 @@
+#include "pipeline/campaign.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <mutex>
+
+#include <unistd.h>
+
+#include <fmt/format.h>
+
+#include "core/atomic_file.hpp"
+#include "core/csv_table.hpp"
+#include "core/error.hpp"
+#include "core/parse.hpp"
+#include "lbm/permeability.hpp"
+#include "pipeline/campaign_settings.hpp"
+#include "pipeline/headline.hpp"
+#include "pipeline/job_queue.hpp"
+#include "pipeline/stage_ledger.hpp"
+#include "upscale/darcy_fem.hpp"
+#include "upscale/kozeny_carman.hpp"
+#include "voxel/metaimage_io.hpp"
+#include "voxel/morphology.hpp"
+#include "voxel/voxelize.hpp"
+
+namespace shearperm::pipeline {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+const char* kAxisName[3] = {"x", "y", "z"};
+
+struct Cell {
+  int id = 0;
+  std::string zone;
+  std::array<double, 3> centre{};
+  double size = 0;
+  int block_i = -1, block_j = -1;  // place in the 3 x 3 x 1 band block (j: 0 lower, 1 band, 2 upper); -1 outside it
+};
+
+std::string strain_label(double s) { return fmt::format("{:.3f}", s); }
+std::string cell_key(const Cell& c, double strain) { return fmt::format("c{:02d}_s{}", c.id, strain_label(strain)); }
+
+double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+/// One progress line per stage on stderr: done / total and an ETA from the mean job time so far.
+class Progress {
+public:
+  explicit Progress(bool on) : on_(on), tty_(::isatty(STDERR_FILENO) == 1) {}
+  void start(const std::string& stage, std::size_t total) {
+    stage_ = stage, total_ = total, start_ = Clock::now(), last_decile_ = -1;
+    if (on_ && total > 0) std::fprintf(stderr, "reproduce: %s, %zu jobs\n", stage.c_str(), total);
+  }
+  void operator()(std::size_t done, std::size_t total) {
+    if (!on_) return;
+    const double elapsed = seconds_since(start_);
+    const double eta = done > 0 ? elapsed * static_cast<double>(total - done) / static_cast<double>(done) : 0.0;
+    const int decile = static_cast<int>(10 * done / std::max<std::size_t>(1, total));
+    if (!tty_ && decile == last_decile_ && done != total) return;
+    last_decile_ = decile;
+    std::fprintf(stderr, "%sreproduce: %s %zu/%zu (%.0f%%), %.0f s, ETA %.0f s%s", tty_ ? "\r" : "", stage_.c_str(), done, total,
+                 100.0 * static_cast<double>(done) / static_cast<double>(total), elapsed, eta, tty_ && done != total ? "   " : "\n");
+    std::fflush(stderr);
+  }
+
+private:
+  bool on_, tty_;
+  std::string stage_;
+  std::size_t total_ = 0;
+  Clock::time_point start_;
+  int last_decile_ = -1;
+};
+
+struct Context {
+  const CampaignRequest& request;
+  CampaignSettings settings;
+  StageLedger ledger;
+  fs::path run;
+  std::map<std::string, std::string> fingerprint;
+  std::size_t from_index = static_cast<std::size_t>(-1);
+  Progress progress;
+  nlohmann::json stage_report = nlohmann::json::object();
+};
+
+std::size_t stage_index(const std::string& name) {
+  const auto& s = campaign_stages();
+  for (std::size_t i = 0; i < s.size(); ++i)
+    if (s[i] == name) return i;
+  std::string list;
+  for (const auto& n : s) list += (list.empty() ? "" : ", ") + n;
+  throw InputError("unknown stage '" + name + "'", "give one of " + list);
+}
+
+struct JobCounts {
+  long run = 0, reused = 0;
+};
+
+/// Runs or skips one stage: skipped when its fingerprint is recorded as done and its outputs
+/// exist (and neither --from nor --only names it or an earlier stage).
+template <class Body>
+void stage(Context& c, const std::string& name, const std::string& fingerprint, const std::vector<fs::path>& outputs, Body&& body) {
+  c.fingerprint[name] = fingerprint;
+  const std::size_t index = stage_index(name);
+  const bool outputs_exist = std::all_of(outputs.begin(), outputs.end(), [](const fs::path& p) { return fs::exists(p); });
+  const bool current = c.ledger.up_to_date(name, fingerprint) && outputs_exist;
+  if (!c.request.only.empty() && c.request.only != name) {
+    if (index < stage_index(c.request.only) && !current)
+      throw InputError(c.request.out.string(), 0, "stage '" + name + "' is not up to date, so --only " + c.request.only + " has no input",
+                       "run `shearperm reproduce` without --only first");
+    return;
+  }
+  const bool forced = !c.request.only.empty() || index >= c.from_index;
+  if (current && !forced) {
+    c.ledger.record(name, fingerprint, false, 0.0);
+    c.stage_report[name] = "skipped";
+    return;
+  }
+  c.ledger.invalidate(name);
+  std::error_code ec;
+  if (forced) fs::remove_all(c.request.out / "jobs" / name, ec);  // --from / --only: recompute, not reuse
+  const auto start = Clock::now();
+  const JobCounts n = body();
+  c.ledger.record(name, fingerprint, true, seconds_since(start), n.run, n.reused);
+  c.stage_report[name] = "run";
+}
+
+/// Runs `count` jobs through the ledger's cache: job(i) computes, key(i) names its result file.
+template <class Key, class Job>
+JobCounts cached_jobs(Context& c, const std::string& stage_name, std::size_t count, Key&& key, Job&& job) {
+  const std::string& fp = c.fingerprint.at(stage_name);
+  std::vector<std::size_t> todo;
+  JobCounts n;
+  for (std::size_t i = 0; i < count; ++i) {
+    if (c.ledger.job(stage_name, key(i), fp))
+      ++n.reused;
+    else
+      todo.push_back(i);
+  }
+  c.progress.start(stage_name, todo.size());
+  run_jobs(todo.size(), c.settings.jobs, [&](std::size_t t) { c.ledger.store_job(stage_name, key(todo[t]), fp, job(todo[t])); }, std::ref(c.progress));
+  n.run = static_cast<long>(todo.size());
+  return n;
+}
+
+nlohmann::json read_json(const fs::path& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path.string(), 0, "missing", "rerun the stage that writes it (shearperm reproduce --from shear)");
+  nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
+  if (j.is_discarded()) throw InputError(path.string(), 0, "not valid JSON", "rerun the stage that writes it");
+  return j;
+}
+
+nlohmann::json job_result(const Context& c, const std::string& stage_name, const std::string& key) {
+  auto r = c.ledger.job(stage_name, key, c.fingerprint.at(stage_name));
+  if (!r) throw InputError((c.request.out / "jobs" / stage_name / (key + ".json")).string(), 0, "missing or from other settings",
+                           "run `shearperm reproduce --from " + stage_name + "`");
+  return *r;
+}
+
+// ---- stages ----------------------------------------------------------------------------------
+
+void shear_stage(Context& c) {
+  // the scene as the shear run reads it; not the thread count (another count gives another, equally
+  // valid band: a rerun with other threads keeps the run it has)
+  const std::string fp = fingerprint_of(shear_scene_text(c.request.scene, c.request.overrides));
+  stage(c, "shear", fp, {c.run / "summary.json", c.run / "band.json"}, [&] {
+    // a checkpoint of this very run is continued; one of another scene is not
+    const bool same_run = c.ledger.stages().contains("shear") && c.ledger.stages()["shear"].value("fingerprint", "") == fp;
+    std::error_code ec;
+    if (!same_run) fs::remove(c.run / "checkpoint.bin", ec);
+    c.request.run_shear(c.run, same_run && fs::exists(c.run / "checkpoint.bin"));
+    return JobCounts{1, 0};
+  });
+}
+
+std::vector<Cell> read_cells(const fs::path& path) {
+  const nlohmann::json j = read_json(path);
+  std::vector<Cell> cells;
+  for (const auto& e : j.at("cells")) {
+    Cell cell;
+    cell.id = e.at("id"), cell.zone = e.at("zone"), cell.size = e.at("size");
+    for (int a = 0; a < 3; ++a) cell.centre[a] = e.at("centre")[a];
+    cell.block_i = e.at("block")[0], cell.block_j = e.at("block")[1];
+    cells.push_back(cell);
+  }
+  return cells;
+}
+
+void band_stage(Context& c) {
+  stage(c, "band", fingerprint_of(c.fingerprint.at("shear") + "\ntable 1 cells v1"), {c.request.out / "cells.json"}, [&] {
+    const fs::path band_path = c.run / "band.json";
+    const nlohmann::json band = read_json(band_path);
+    if (!band.contains("unit_cells") || band["unit_cells"].empty())
+      throw InputError(band_path.string(), 0, "no unit cells: " + band.value("unit_cells_error", std::string("the band was not located")),
+                       "use a taller sample (the band block and the host row need 4 cells of height between the platens)");
+    nlohmann::json out = nlohmann::json::array();
+    std::map<std::string, int> seen;
+    const std::map<std::string, int> block_row = {{"lower transition", 0}, {"shear band", 1}, {"upper transition", 2}};
+    int id = 0;
+    for (const auto& u : band["unit_cells"]) {
+      const std::string zone = u.at("zone");
+      const auto row = block_row.find(zone);
+      const int i = seen[zone]++;
+      out.push_back({{"id", id++}, {"zone", zone}, {"centre", u.at("centre")}, {"size", u.at("size")},
+                     {"block", {row == block_row.end() ? -1 : i, row == block_row.end() ? -1 : row->second}}});
+    }
+    write_file_atomic(c.request.out / "cells.json", [&](std::ostream& os) { os << nlohmann::json{{"cells", out}, {"band", band_path.string()}}.dump(1) << "\n"; });
+    return JobCounts{1, 0};
+  });
+}
+
+struct Snapshot {
+  std::vector<voxel::Sphere> spheres;
+  voxel::Box box;
+};
+
+Snapshot read_snapshot(const fs::path& run, double strain) {
+  const fs::path path = run / "snapshots" / ("strain_" + strain_label(strain) + ".csv");
+  if (!fs::exists(path)) throw InputError(path.string(), 0, "no snapshot at this campaign strain", "shear further or choose [campaign] strains among the snapshots");
+  const CsvTable t = read_csv_table(path);
+  Snapshot s;
+  const auto &x = t.column("x"), &y = t.column("y"), &z = t.column("z"), &r = t.column("r");
+  for (std::size_t g = 0; g < t.rows(); ++g) s.spheres.push_back({x[g], y[g], z[g], r[g]});
+  const auto b = parse_double_list<6>(t.metadata.at("box"), ',', SourcePos{path.string(), 0}, "box");
+  s.box.lo = {b[0], b[1], b[2]}, s.box.hi = {b[3], b[4], b[5]};
+  return s;
+}
+
+fs::path image_path(const Context& c, const Cell& cell, double strain) { return c.request.out / "images" / (cell_key(cell, strain) + ".mhd"); }
+
+void voxelize_stage(Context& c, const std::vector<Cell>& cells) {
+  std::string text = c.fingerprint.at("band") + fmt::format("\nvoxel {:.17g}", c.settings.voxel);
+  for (double s : c.settings.strains) text += fmt::format(" {:.6f}", s);
+  const std::size_t n = cells.size() * c.settings.strains.size();
+  stage(c, "voxelize", fingerprint_of(text), {}, [&] {
+    std::map<double, Snapshot> snapshots;  // read once per strain, before the jobs (read-only inside them)
+    for (double s : c.settings.strains) snapshots.emplace(s, read_snapshot(c.run, s));
+    fs::create_directories(c.request.out / "images");
+    return cached_jobs(c, "voxelize", n, [&](std::size_t i) { return cell_key(cells[i % cells.size()], c.settings.strains[i / cells.size()]); },
+                       [&](std::size_t i) {
+                         const Cell& cell = cells[i % cells.size()];
+                         const double strain = c.settings.strains[i / cells.size()];
+                         const Snapshot& snap = snapshots.at(strain);
+                         voxel::VoxelizeSpec spec;
+                         for (int a = 0; a < 3; ++a) spec.box.lo[a] = cell.centre[a] - 0.5 * cell.size, spec.box.hi[a] = cell.centre[a] + 0.5 * cell.size;
+                         spec.dx = c.settings.voxel;
+                         spec.periodic = {true, false, true};  // the shear assembly is periodic in x and z
+                         spec.cell = snap.box;
+                         const voxel::Image image = voxel::voxelize(snap.spheres, spec);
+                         voxel::write_metaimage(image_path(c, cell, strain), image);
+                         std::size_t solid = 0;
+                         for (auto v : image.data) solid += v != voxel::kPore;
+                         return nlohmann::json{{"voxels", image.data.size()}, {"solid_fraction", static_cast<double>(solid) / static_cast<double>(image.data.size())}};
+                       });
+  });
+}
+
+void morph_stage(Context& c, const std::vector<Cell>& cells) {
+  const std::size_t n = cells.size() * c.settings.strains.size();
+  stage(c, "morph", fingerprint_of(c.fingerprint.at("voxelize") + "\nmorph v1"), {}, [&] {
+    return cached_jobs(c, "morph", n, [&](std::size_t i) { return cell_key(cells[i % cells.size()], c.settings.strains[i / cells.size()]); },
+                       [&](std::size_t i) {
+                         const voxel::Image image = voxel::read_metaimage(image_path(c, cells[i % cells.size()], c.settings.strains[i / cells.size()]));
+                         return voxel::to_json(voxel::measure_pore_space(image));
+                       });
+  });
+}
+
+std::string perm_key(const Cell& cell, double strain, int axis) { return cell_key(cell, strain) + "_" + kAxisName[axis]; }
+
+nlohmann::json permeability_of(const voxel::Image& image, int axis, const CampaignSettings& s) {
+  lbm::PermeabilityRequest r;
+  r.n = image.grid.n;
+  r.solid = image.data;
+  r.dx = image.grid.dx;
+  r.axis = axis;
+  r.collision = s.collision == "bgk" ? lbm::Collision::bgk : lbm::Collision::trt;
+  r.tau = s.tau;
+  r.boundary = s.boundary == "periodic" ? lbm::Boundary::periodic : lbm::Boundary::pressure;
+  r.tolerance = s.tolerance;
+  r.max_steps = s.max_steps;
+  const lbm::PermeabilityResult p = lbm::compute_permeability(r);
+  return {{"k", p.k}, {"k_darcy", p.k / lbm::kDarcy}, {"k_dissipation", p.k_dissipation}, {"percolating", p.percolating}, {"converged", p.converged},
+          {"flux_mismatch", p.flux_mismatch}, {"max_mach", p.max_mach}, {"reynolds", p.reynolds}, {"steps", p.steps}, {"wall_s", p.wall_s}};
+}
+
+void perm_stage(Context& c, const std::vector<Cell>& cells) {
+  const CampaignSettings& s = c.settings;
+  std::string text = c.fingerprint.at("voxelize") + fmt::format("\nperm {} {:.17g} {} {:.17g} {}", s.collision, s.tau, s.boundary, s.tolerance, s.max_steps);
+  for (int a : s.axes) text += kAxisName[a];
+  const std::size_t per_axis = cells.size() * s.strains.size();
+  const std::size_t n = per_axis * s.axes.size();
+  stage(c, "perm", fingerprint_of(text), {c.request.out / "cells.csv"}, [&] {
+    // job i: axis i / per_axis, strain (i % per_axis) / cells, cell i % cells
+    const auto cell_of = [&](std::size_t i) -> const Cell& { return cells[(i % per_axis) % cells.size()]; };
+    const auto strain_of = [&](std::size_t i) { return s.strains[(i % per_axis) / cells.size()]; };
+    const auto axis_of = [&](std::size_t i) { return s.axes[i / per_axis]; };
+    const JobCounts counts = cached_jobs(
+        c, "perm", n, [&](std::size_t i) { return perm_key(cell_of(i), strain_of(i), axis_of(i)); },
+        [&](std::size_t i) { return permeability_of(voxel::read_metaimage(image_path(c, cell_of(i), strain_of(i))), axis_of(i), s); });
+    // OUT/cells.csv: one row per cell, strain and axis with every measure
+    std::string csv =
+        "cell,zone,strain,axis,centre_x,centre_y,centre_z,size,porosity,percolating_porosity,euler_6,euler_26,surface_area,surface_to_pore_volume,"
+        "k,k_darcy,k_dissipation,percolating,converged,flux_mismatch,max_mach,reynolds,steps,lbm_wall_s\n";
+    for (double strain : s.strains)
+      for (const Cell& cell : cells) {
+        const nlohmann::json m = job_result(c, "morph", cell_key(cell, strain));
+        for (int a : s.axes) {
+          const nlohmann::json p = job_result(c, "perm", perm_key(cell, strain, a));
+          csv += fmt::format("{},{},{:.3f},{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{},{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{},{},{:.3g},{:.3g},{:.3g},{},{:.3f}\n",
+                             cell.id, cell.zone, strain, kAxisName[a], cell.centre[0], cell.centre[1], cell.centre[2], cell.size, m.at("porosity").get<double>(),
+                             m.at(std::string("percolating_porosity_") + kAxisName[a]).get<double>(), m.at("euler_6").get<long>(), m.at("euler_26").get<long>(),
+                             m.at("surface_area").get<double>(), m.at("surface_to_pore_volume").get<double>(), p.at("k").get<double>(),
+                             p.at("k_darcy").get<double>(), p.at("k_dissipation").get<double>(), p.at("percolating").get<bool>() ? 1 : 0,
+                             p.at("converged").get<bool>() ? 1 : 0, p.at("flux_mismatch").get<double>(), p.at("max_mach").get<double>(),
+                             p.at("reynolds").get<double>(), p.at("steps").get<long>(), p.at("wall_s").get<double>());
+        }
+      }
+    write_file_atomic(c.request.out / "cells.csv", [&](std::ostream& os) { os << csv; });
+    return counts;
+  });
+}
+
+/// k of each cell along `axis` at `strain` (perm job results).
+std::vector<double> cell_permeabilities(const Context& c, const std::vector<Cell>& cells, double strain, int axis) {
+  std::vector<double> k;
+  for (const Cell& cell : cells) k.push_back(job_result(c, "perm", perm_key(cell, strain, axis)).at("k").get<double>());
+  return k;
+}
+
+void upscale_stage(Context& c, const std::vector<Cell>& cells) {
+  stage(c, "upscale", fingerprint_of(c.fingerprint.at("perm") + fmt::format("\nrefine {}", c.settings.refine)),
+        {c.request.out / "upscale.csv", c.request.out / "anisotropy.csv"}, [&] {
+    std::string csv = "strain,axis,k_fem,k_arithmetic,k_geometric,k_harmonic,closest_average,flux_mismatch,open_path\n";
+    for (double strain : c.settings.strains)
+      for (int axis : c.settings.axes) {
+        // the band block: 3 x 3 x 1 cells in x (i) and y (j: lower transition, band, upper
+        // transition); each cell isotropic with its k along the solved axis
+        upscale::CellField field = upscale::uniform_field({3, 3, 1}, Eigen::Vector3d::Constant(cells.front().size), Eigen::Matrix3d::Zero());
+        const std::vector<double> k = cell_permeabilities(c, cells, strain, axis);
+        for (std::size_t i = 0; i < cells.size(); ++i)
+          if (cells[i].block_i >= 0) field.k[field.index(cells[i].block_i, cells[i].block_j, 0)] = k[i] * Eigen::Matrix3d::Identity();
+        upscale::validate(field, (c.request.out / "cells.csv").string());
+        upscale::DarcyOptions o;
+        o.refine = {c.settings.refine, c.settings.refine, 1};
+        const upscale::DarcyResult r = upscale::solve_darcy(field, axis, o);
+        csv += fmt::format("{:.3f},{},{:.9g},{:.9g},{:.9g},{:.9g},{},{:.3g},{}\n", strain, kAxisName[axis], r.k_eff, r.averages.arithmetic, r.averages.geometric,
+                           r.averages.harmonic, closest_average(r.k_eff, r.averages), r.flux_mismatch, r.open_path ? 1 : 0);
+      }
+    write_file_atomic(c.request.out / "upscale.csv", [&](std::ostream& os) { os << csv; });
+    // anisotropy k_y / k_x per zone (mean over its cells with both k > 0), when both axes were solved
+    std::string an = "strain,zone,anisotropy_mean,cells\n";
+    const bool both = std::count(c.settings.axes.begin(), c.settings.axes.end(), 0) && std::count(c.settings.axes.begin(), c.settings.axes.end(), 1);
+    if (both)
+      for (double strain : c.settings.strains) {
+        const std::vector<double> kx = cell_permeabilities(c, cells, strain, 0), ky = cell_permeabilities(c, cells, strain, 1);
+        for (const char* zone : {"shear band", "upper transition", "lower transition", "host matrix"}) {
+          double sum = 0;
+          int count = 0;
+          for (std::size_t i = 0; i < cells.size(); ++i)
+            if (cells[i].zone == zone && kx[i] > 0 && ky[i] > 0) sum += upscale::band_anisotropy(kx[i], ky[i]), ++count;
+          an += fmt::format("{:.3f},{},{:.6g},{}\n", strain, zone, count ? sum / count : 0.0, count);
+        }
+      }
+    write_file_atomic(c.request.out / "anisotropy.csv", [&](std::ostream& os) { os << an; });
+    return JobCounts{1, 0};
+  });
+}
+
+void kc_stage(Context& c, const std::vector<Cell>& cells) {
+  stage(c, "kc", fingerprint_of(c.fingerprint.at("perm") + c.fingerprint.at("morph") + "\nkc " + c.settings.kc_space), {c.request.out / "kc.json"}, [&] {
+    nlohmann::json out = nlohmann::json::object();
+    for (int axis : c.settings.axes) {
+      std::vector<double> porosity, k;
+      for (double strain : c.settings.strains) {
+        const std::vector<double> ks = cell_permeabilities(c, cells, strain, axis);
+        for (std::size_t i = 0; i < cells.size(); ++i)
+          if (ks[i] > 0) porosity.push_back(job_result(c, "morph", cell_key(cells[i], strain)).at("porosity").get<double>()), k.push_back(ks[i]);
+      }
+      if (porosity.size() < 2) {
+        out[kAxisName[axis]] = {{"error", "fewer than 2 cells with flow"}};
+        continue;
+      }
+      const upscale::KozenyCarmanFit f = upscale::fit_kozeny_carman(porosity, k, c.settings.kc_space == "log" ? upscale::FitSpace::log : upscale::FitSpace::linear);
+      out[kAxisName[axis]] = {{"k0", f.k0}, {"k0_darcy", f.k0 / lbm::kDarcy}, {"ci95", {f.ci95_low, f.ci95_high}}, {"ci95_darcy", {f.ci95_low / lbm::kDarcy, f.ci95_high / lbm::kDarcy}},
+                              {"standard_error", f.standard_error}, {"r2", f.r2}, {"r2_uncentred", f.r2_uncentred}, {"d", f.diameter}, {"n", f.n},
+                              {"space", c.settings.kc_space}};
+    }
+    write_file_atomic(c.request.out / "kc.json", [&](std::ostream& os) { os << out.dump(1) << "\n"; });
+    return JobCounts{1, 0};
+  });
+}
+
+void results_stage(Context& c, const std::vector<Cell>& cells) {
+  std::string text;
+  for (const auto& [name, fp] : c.fingerprint) text += name + " " + fp + "\n";
+  stage(c, "results", fingerprint_of(text + "results v1"), {c.request.out / "results.json"}, [&] {
+    CampaignData d;
+    d.summary = read_json(c.run / "summary.json");
+    d.band = read_json(c.run / "band.json");
+    d.kc = read_json(c.request.out / "kc.json");
+    d.strains = c.settings.strains;
+    for (const Cell& cell : cells) d.zones.push_back(cell.zone);
+    for (double strain : c.settings.strains) {
+      std::vector<nlohmann::json> m;
+      for (const Cell& cell : cells) m.push_back(job_result(c, "morph", cell_key(cell, strain)));
+      d.morph.push_back(m);
+      for (int axis : c.settings.axes) d.k[{strain, axis}] = cell_permeabilities(c, cells, strain, axis);
+    }
+    d.upscale_csv = c.request.out / "upscale.csv";
+    const nlohmann::json results = headline_results(d);
+    write_file_atomic(c.request.out / "results.json", [&](std::ostream& os) { os << results.dump(1) << "\n"; });
+    return JobCounts{1, 0};
+  });
+}
+
+}  // namespace
+
+const std::vector<std::string>& campaign_stages() {
+  static const std::vector<std::string> s = {"shear", "band", "voxelize", "morph", "perm", "upscale", "kc", "results"};
+  return s;
+}
+
+nlohmann::json run_campaign(const CampaignRequest& request) {
+  Context c{request, load_campaign_settings(request.scene, request.overrides), StageLedger(request.out), request.out / "shear", {}, static_cast<std::size_t>(-1),
+            Progress(!request.quiet), {}};
+  if (!request.from.empty()) c.from_index = stage_index(request.from);
+  if (!request.only.empty()) stage_index(request.only);
+  fs::create_directories(request.out);
+  const auto start = Clock::now();
+  // the campaign's phases, in order; each reads what the earlier ones wrote
+  shear_stage(c);
+  band_stage(c);
+  const std::vector<Cell> cells = fs::exists(request.out / "cells.json") ? read_cells(request.out / "cells.json") : std::vector<Cell>{};
+  voxelize_stage(c, cells);
+  morph_stage(c, cells);
+  perm_stage(c, cells);
+  upscale_stage(c, cells);
+  kc_stage(c, cells);
+  results_stage(c, cells);
+  nlohmann::json out = fs::exists(request.out / "results.json") ? read_json(request.out / "results.json") : nlohmann::json::object();
+  out["stages"] = c.stage_report;
+  out["wall_s"] = seconds_since(start);
+  out["out"] = request.out.string();
+  return out;
+}
+
+}  // namespace shearperm::pipeline

@@ -1,0 +1,37 @@
+#pragma once
+// `shearperm reproduce`: the paper's campaign on a shear run, as cached stages (stage_ledger.hpp):
+//   shear → band → voxelize → morph → perm → upscale → kc → results
+// shear: the simple shear test (run by the caller: the app owns it); band: the 12 unit cells of
+// RUN/band.json (the paper's Table 1); voxelize: each cell at each campaign strain, seed fill at
+// the campaign voxel; morph: porosity, percolating porosity, Euler 6/26, surface / pore volume;
+// perm: the D3Q19 LBM along each campaign axis; upscale: FEM Darcy over the 3 x 3 x 1 band block
+// beside its averages; kc: Kozeny-Carman over all cells and strains; results: the headline numbers
+// beside the paper's, each with its tolerance.
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace shearperm::pipeline {
+
+/// The stages in order.
+const std::vector<std::string>& campaign_stages();
+
+struct CampaignRequest {
+  std::filesystem::path scene, out;
+  std::vector<std::string> overrides;
+  std::string from;  // rerun this stage and every later one ("" none)
+  std::string only;  // run this stage alone; the earlier ones must be up to date ("" all)
+  bool quiet = false;
+  /// Runs the shear test of `scene` with `overrides` into `run_dir`, continuing from its checkpoint
+  /// when `resume` (it writes summary.json, band.json and the snapshots last).
+  std::function<void(const std::filesystem::path& run_dir, bool resume)> run_shear;
+};
+
+/// Runs the campaign; returns results.json's object. Throws InputError for an unknown stage, bad
+/// [campaign] settings, a shear run without the snapshots or cells the campaign needs.
+nlohmann::json run_campaign(const CampaignRequest& request);
+
+}  // namespace shearperm::pipeline

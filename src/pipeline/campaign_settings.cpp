@@ -1,0 +1,100 @@
+#include "pipeline/campaign_settings.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include "dem/scene_toml.hpp"
+
+namespace shearperm::pipeline {
+namespace {
+
+using dem::scene_toml::Reader;
+
+std::vector<double> number_list(const Reader& rd, const toml::table& t, const std::string& key, std::vector<double> fallback) {
+  const toml::node* n = t.get(key);
+  if (!n) return fallback;
+  const toml::array* a = n->as_array();
+  if (!a || a->empty()) rd.fail(*n, "'" + key + "' must be a non-empty array of numbers");
+  std::vector<double> out;
+  for (const toml::node& e : *a) {
+    const auto v = e.value<double>();
+    if (!v || !std::isfinite(*v)) rd.fail(*n, "'" + key + "' must hold finite numbers");
+    out.push_back(*v);
+  }
+  return out;
+}
+
+std::vector<int> axis_list(const Reader& rd, const toml::table& t) {
+  const toml::node* n = t.get("axes");
+  if (!n) return {1, 0};
+  const toml::array* a = n->as_array();
+  if (!a || a->empty() || a->size() > 3) rd.fail(*n, "'axes' must be an array of \"x\", \"y\", \"z\"", "the paper's: axes = [\"y\", \"x\"]");
+  std::vector<int> out;
+  for (const toml::node& e : *a) {
+    const auto v = e.value<std::string>();
+    if (!v || v->size() != 1 || (*v)[0] < 'x' || (*v)[0] > 'z') rd.fail(*n, "'axes' must hold \"x\", \"y\" or \"z\"");
+    out.push_back((*v)[0] - 'x');
+  }
+  return out;
+}
+
+void check_strains(const Reader& rd, const toml::table& root, const toml::table& t, const std::vector<double>& strains) {
+  const toml::table* shear = root.get_as<toml::table>("shear");
+  const double every = shear && shear->get("snapshot_every") ? shear->get("snapshot_every")->value<double>().value_or(0.02) : 0.02;
+  const double final_strain = shear && shear->get("strain") ? shear->get("strain")->value<double>().value_or(0.2) : 0.2;
+  const toml::node& where = t.get("strains") ? *t.get("strains") : static_cast<const toml::node&>(t);
+  for (double s : strains) {
+    const double k = s / every;
+    if (s < 0 || std::abs(k - std::round(k)) > 1e-6 || s > final_strain + 1e-9)
+      rd.fail(where, "campaign strain " + std::to_string(s) + " is not a snapshot of the shear run",
+              "use multiples of shear.snapshot_every (" + std::to_string(every) + ") up to shear.strain (" + std::to_string(final_strain) + ")");
+  }
+}
+
+}  // namespace
+
+CampaignSettings load_campaign_settings(const std::filesystem::path& scene, const std::vector<std::string>& overrides) {
+  const Reader rd{scene.string()};
+  const toml::table root = dem::scene_toml::parse_with_overrides(scene, overrides);
+  CampaignSettings c;
+  const toml::node* node = root.get("campaign");
+  const toml::table empty;
+  if (node && !node->as_table()) rd.fail(*node, "'campaign' must be a [campaign] table");
+  const toml::table& t = node ? *node->as_table() : empty;
+  rd.only_keys(t, "campaign", {"strains", "voxel", "axes", "collision", "tau", "boundary", "tolerance", "max_steps", "refine", "kc_space", "jobs"});
+  c.strains = number_list(rd, t, "strains", c.strains);
+  check_strains(rd, root, t, c.strains);
+  c.voxel = rd.number(t, "voxel").value_or(c.voxel);
+  if (!(c.voxel > 0)) rd.fail(*t.get("voxel"), "'voxel' must be a positive length (m)", "the paper's: voxel = 0.05e-3");
+  c.axes = axis_list(rd, t);
+  c.collision = rd.text(t, "collision").value_or(c.collision);
+  if (c.collision != "trt" && c.collision != "bgk") rd.fail(*t.get("collision"), "'collision' must be \"trt\" or \"bgk\"");
+  c.tau = rd.number(t, "tau").value_or(c.tau);
+  if (!(c.tau > 0.5)) rd.fail(*t.get("tau"), "'tau' must be above 0.5");
+  c.boundary = rd.text(t, "boundary").value_or(c.boundary);
+  if (c.boundary != "pressure" && c.boundary != "periodic") rd.fail(*t.get("boundary"), "'boundary' must be \"pressure\" or \"periodic\"");
+  c.tolerance = rd.number(t, "tolerance").value_or(c.tolerance);
+  if (!(c.tolerance > 0)) rd.fail(*t.get("tolerance"), "'tolerance' must be positive");
+  const double steps = rd.number(t, "max_steps").value_or(static_cast<double>(c.max_steps));
+  if (!(steps >= 1) || steps != std::floor(steps)) rd.fail(*t.get("max_steps"), "'max_steps' must be a whole number >= 1");
+  c.max_steps = static_cast<long>(steps);
+  const double refine = rd.number(t, "refine").value_or(c.refine);
+  if (!(refine >= 1 && refine <= 256) || refine != std::floor(refine)) rd.fail(*t.get("refine"), "'refine' must be a whole number in 1..256");
+  c.refine = static_cast<int>(refine);
+  c.kc_space = rd.text(t, "kc_space").value_or(c.kc_space);
+  if (c.kc_space != "linear" && c.kc_space != "log") rd.fail(*t.get("kc_space"), "'kc_space' must be \"linear\" or \"log\"");
+  const double jobs = rd.number(t, "jobs").value_or(0.0);
+  if (jobs < 0 || jobs != std::floor(jobs)) rd.fail(*t.get("jobs"), "'jobs' must be a whole number >= 0 (0: one per core)");
+  c.jobs = static_cast<int>(jobs);
+  return c;
+}
+
+std::string shear_scene_text(const std::filesystem::path& scene, const std::vector<std::string>& overrides) {
+  toml::table root = dem::scene_toml::parse_with_overrides(scene, overrides);
+  root.erase("campaign");
+  std::ostringstream out;
+  out << toml::toml_formatter(root, toml::format_flags::none);
+  return out.str();
+}
+
+}  // namespace shearperm::pipeline

@@ -1,0 +1,34 @@
+#pragma once
+// The [campaign] section of a shear scene: what `shearperm reproduce` measures on the shear run
+// (the paper's Sects. 3.2-3.3). Every default lives here (docs/formats.md lists them).
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace shearperm::pipeline {
+
+struct CampaignSettings {
+  std::vector<double> strains{0.0, 0.02, 0.04, 0.06, 0.08, 0.10, 0.12};  // snapshots the cells are cut from
+  double voxel = 0.1e-3;            // m; the paper's is 0.05e-3 (8x the voxels, ~2x the LBM steps)
+  std::vector<int> axes{1, 0};      // LBM flow axes: y (normal to the band), x (parallel)
+  std::string collision = "trt";    // "trt" or "bgk"
+  double tau = 1.0;
+  std::string boundary = "pressure";  // "pressure" (the paper's) or "periodic"
+  double tolerance = 1e-6;          // relative change of k between LBM checks
+  long max_steps = 200000;
+  int refine = 16;                  // Q1 elements per cell edge in x and y (one through z) of the band block
+  std::string kc_space = "linear";  // Kozeny-Carman least squares of k ("linear") or ln k ("log")
+  int jobs = 0;                     // concurrent single-threaded solves; 0: one per core
+};
+
+/// Reads [campaign] from `scene` with `--set campaign.key=value` overrides; a scene without the
+/// section gets the defaults. Throws InputError (file, line, what to do) for an unknown key, a
+/// value out of range, or a strain that is not a snapshot of the shear run (a multiple of
+/// shear.snapshot_every up to shear.strain).
+CampaignSettings load_campaign_settings(const std::filesystem::path& scene, const std::vector<std::string>& overrides);
+
+/// The scene as the shear run sees it (overrides applied, [campaign] left out), as canonical TOML
+/// text: the shear stage's fingerprint, so that campaign settings never rerun the shear.
+std::string shear_scene_text(const std::filesystem::path& scene, const std::vector<std::string>& overrides);
+
+}  // namespace shearperm::pipeline

@@ -1,0 +1,44 @@
+#pragma once
+// The campaign's cache: each stage's fingerprint (its settings and its inputs' fingerprints) in
+// OUT/stages.json, and each job's result in OUT/jobs/STAGE/KEY.json beside the fingerprint it was
+// computed under. A stage whose fingerprint is unchanged and whose outputs exist is skipped; a job
+// computed under the stage's current fingerprint is reused, so a killed stage resumes where it was.
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+namespace shearperm::pipeline {
+
+/// FNV-1a of the text, as 16 hex digits.
+std::string fingerprint_of(const std::string& text);
+
+class StageLedger {
+public:
+  /// Reads OUT/stages.json when it exists (an unreadable one is ignored: every stage reruns).
+  explicit StageLedger(std::filesystem::path out);
+
+  /// True when `stage` last finished under `fingerprint`.
+  bool up_to_date(const std::string& stage, const std::string& fingerprint) const;
+  /// Records a stage's outcome (ran or skipped, wall time, jobs run and reused) and rewrites
+  /// stages.json atomically.
+  void record(const std::string& stage, const std::string& fingerprint, bool ran, double wall_s, long jobs_run = 0, long jobs_reused = 0);
+  /// Forgets a stage (before it reruns), so that a kill mid-stage never leaves it marked done.
+  void invalidate(const std::string& stage);
+
+  /// The cached result of `key` in `stage` when it was computed under `fingerprint`.
+  std::optional<nlohmann::json> job(const std::string& stage, const std::string& key, const std::string& fingerprint) const;
+  /// Stores a job's result atomically (safe to call from several threads for different keys).
+  void store_job(const std::string& stage, const std::string& key, const std::string& fingerprint, const nlohmann::json& result) const;
+
+  const nlohmann::json& stages() const { return stages_; }
+
+private:
+  void write() const;
+  std::filesystem::path out_;
+  nlohmann::json stages_ = nlohmann::json::object();
+};
+
+}  // namespace shearperm::pipeline

@@ -1,0 +1,92 @@
+// The campaign's machinery (src/pipeline): the job queue runs every job once whatever the worker
+// count and passes a job's failure on; the ledger skips only what was finished under the same
+// fingerprint; the closest of the three means.
+#include <atomic>
+#include <filesystem>
+#include <stdexcept>
+#include <vector>
+
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+
+#include "pipeline/headline.hpp"
+#include "pipeline/job_queue.hpp"
+#include "pipeline/stage_ledger.hpp"
+
+namespace shearperm::pipeline {
+namespace {
+
+namespace fs = std::filesystem;
+
+TEST(JobQueue, RunsEveryJobExactlyOnceWithAnyWorkerCount) {
+  for (int workers : {1, 2, 5}) {
+    std::vector<std::atomic<int>> runs(37);
+    std::size_t last_done = 0;
+    run_jobs(runs.size(), workers, [&](std::size_t i) { ++runs[i]; }, [&](std::size_t done, std::size_t total) {
+      EXPECT_EQ(total, 37u);
+      EXPECT_EQ(done, last_done + 1);  // serialized, counting up
+      last_done = done;
+    });
+    for (const auto& r : runs) EXPECT_EQ(r.load(), 1) << workers << " workers";
+    EXPECT_EQ(last_done, 37u);
+  }
+}
+
+TEST(JobQueue, PassesTheFirstFailureOn) {
+  std::atomic<int> ran{0};
+  EXPECT_THROW(run_jobs(100, 2, [&](std::size_t i) {
+    ++ran;
+    if (i == 3) throw std::runtime_error("job 3 failed");
+  }), std::runtime_error);
+  EXPECT_LT(ran.load(), 100);  // jobs after the failure are not started
+  EXPECT_NO_THROW(run_jobs(0, 2, [](std::size_t) { throw std::runtime_error("never"); }));
+}
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("shearperm-ledger-" + name + "-" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  return d;
+}
+
+TEST(StageLedger, SkipsOnlyWhatFinishedUnderTheSameFingerprint) {
+  const fs::path out = fresh_dir("stages");
+  {
+    StageLedger ledger(out);
+    EXPECT_FALSE(ledger.up_to_date("perm", "a"));
+    ledger.record("perm", "a", true, 1.5, 4, 0);
+    EXPECT_TRUE(ledger.up_to_date("perm", "a"));
+    EXPECT_FALSE(ledger.up_to_date("perm", "b"));
+  }
+  StageLedger reread(out);  // from stages.json
+  EXPECT_TRUE(reread.up_to_date("perm", "a"));
+  EXPECT_EQ(reread.stages()["perm"]["jobs_run"], 4);
+  reread.invalidate("perm");  // a stage that starts again is not done until it records
+  EXPECT_FALSE(StageLedger(out).up_to_date("perm", "a"));
+  fs::remove_all(out);
+}
+
+TEST(StageLedger, JobsAreReusedOnlyUnderTheirFingerprint) {
+  const fs::path out = fresh_dir("jobs");
+  StageLedger ledger(out);
+  EXPECT_FALSE(ledger.job("perm", "c00", "a"));
+  ledger.store_job("perm", "c00", "a", {{"k", 1e-12}});
+  ASSERT_TRUE(ledger.job("perm", "c00", "a"));
+  EXPECT_EQ((*ledger.job("perm", "c00", "a"))["k"], 1e-12);
+  EXPECT_FALSE(ledger.job("perm", "c00", "b"));
+  EXPECT_NE(fingerprint_of("perm tau 1.0"), fingerprint_of("perm tau 0.8"));
+  EXPECT_EQ(fingerprint_of("x").size(), 16u);
+  fs::remove_all(out);
+}
+
+TEST(Headline, ClosestAverageIsTheNearestInRatio) {
+  upscale::CellAverages a;
+  a.arithmetic = 4, a.geometric = 2, a.harmonic = 1;
+  EXPECT_EQ(closest_average(2.1, a), "geometric");
+  EXPECT_EQ(closest_average(3.5, a), "arithmetic");
+  EXPECT_EQ(closest_average(1.1, a), "harmonic");
+  EXPECT_EQ(closest_average(0.0, a), "none");
+}
+
+}  // namespace
+}  // namespace shearperm::pipeline

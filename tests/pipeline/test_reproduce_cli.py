@@ -1,0 +1,141 @@
+"""`shearperm reproduce` on tests/pipeline/tiny.toml (~2,000 grains, shear to 4%, cells at 0 and 4% at
+0.2 mm). Run by ctest with the shearperm binary as argument.
+- the whole campaign runs; every stage is recorded as run; results.json holds a finite value for
+  every headline number; cells.json places the nine band-block cells on a 3 x 3 grid of pitch
+  one cell size (Table 1) and three host cells outside it; cells.csv has a row per cell, strain and axis;
+- an unchanged rerun skips every stage and rewrites no job file;
+- a changed LBM setting reruns perm and everything after it, nothing before;
+- a campaign killed by SIGKILL during perm and rerun gives the same results.json as an
+  uninterrupted one (wall times aside);
+- bad input (an unknown stage, an unknown [campaign] key, a strain that is not a snapshot, --only
+  a stage whose inputs are missing) gets exit code 2 and one line."""
+import csv
+import json
+import math
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "cli"))
+from cli_checks import one_line_failure  # noqa: E402
+
+binary = sys.argv[1]
+scene = os.path.join(os.path.dirname(os.path.abspath(__file__)), "tiny.toml")
+work = tempfile.mkdtemp(prefix="shearperm-reproduce-")
+env = dict(os.environ, OMP_NUM_THREADS="1")
+failures = []
+
+
+def run(*args, **kw):
+    return subprocess.run([binary, "--quiet", *args], capture_output=True, text=True, timeout=900, env=env, **kw)
+
+
+def stages(res):
+    return json.loads(res.stdout)["stages"]
+
+
+def job_files(out):
+    root = os.path.join(out, "jobs")
+    return {os.path.join(d, f): os.stat(os.path.join(d, f)).st_mtime_ns for d, _, fs in os.walk(root) for f in fs}
+
+
+def headline(out):
+    return {r["name"]: r["value"] for r in json.load(open(os.path.join(out, "results.json")))["headline"]}
+
+
+out = os.path.join(work, "out")
+res = run("reproduce", scene, "-o", out)
+if res.returncode != 0:
+    print(f"the campaign failed: {res.stderr}")
+    sys.exit(1)
+if set(stages(res).values()) != {"run"}:
+    failures.append(f"first run: {stages(res)}")
+values = headline(out)
+for name, v in values.items():
+    if v is None or not math.isfinite(v):
+        failures.append(f"headline {name} is {v}")
+for name in ("k_band_over_host_y", "kc_k0_darcy", "porosity_band_cells", "peak_friction_angle_deg"):
+    if name not in values:
+        failures.append(f"headline {name} missing")
+cells = json.load(open(os.path.join(out, "cells.json")))["cells"]
+block = {tuple(c["block"]): c for c in cells if c["block"][0] >= 0}
+size = cells[0]["size"]
+if len(cells) != 12 or len(block) != 9 or set(block) != {(i, j) for i in range(3) for j in range(3)}:
+    failures.append(f"cells.json: {len(cells)} cells, block positions {sorted(block)}")
+else:
+    for (i, j), c in block.items():
+        dx, dy = c["centre"][0] - block[(0, 0)]["centre"][0], c["centre"][1] - block[(0, 0)]["centre"][1]
+        if abs(dx - i * size) > 1e-9 or abs(dy - j * size) > 1e-9:
+            failures.append(f"block cell {(i, j)} at offset {dx, dy}, not {i * size, j * size}")
+    host = [c for c in cells if c["block"][0] < 0]
+    if len(host) != 3 or any(c["zone"] != "host matrix" for c in host):
+        failures.append(f"host cells: {host}")
+with open(os.path.join(out, "cells.csv")) as f:
+    rows = list(csv.DictReader(f))
+if len(rows) != 12 * 2 * 2 or not all(float(r["k"]) > 0 and r["converged"] == "1" for r in rows):
+    failures.append(f"cells.csv: {len(rows)} rows, k > 0 and converged in {sum(float(r['k']) > 0 and r['converged'] == '1' for r in rows)}")
+
+# unchanged rerun: nothing runs, no job file rewritten
+before = job_files(out)
+res = run("reproduce", scene, "-o", out)
+if res.returncode != 0 or set(stages(res).values()) != {"skipped"} or job_files(out) != before:
+    failures.append(f"unchanged rerun: rc {res.returncode}, {stages(res) if res.returncode == 0 else res.stderr}")
+
+# a changed LBM setting: perm and later rerun, nothing before
+changed = os.path.join(work, "changed")
+shutil.copytree(out, changed)
+res = run("reproduce", scene, "-o", changed, "--set", "campaign.tolerance=2e-5")
+expected = {"shear": "skipped", "band": "skipped", "voxelize": "skipped", "morph": "skipped", "perm": "run", "upscale": "run", "kc": "run", "results": "run"}
+if res.returncode != 0 or stages(res) != expected:
+    failures.append(f"changed perm tolerance: {stages(res) if res.returncode == 0 else res.stderr}")
+
+# killed during perm, rerun: the same results
+killed = os.path.join(work, "killed")
+shutil.copytree(out, killed)
+shutil.rmtree(os.path.join(killed, "jobs", "perm"))  # so that the files counted below are the new run's
+proc = subprocess.Popen([binary, "--quiet", "reproduce", scene, "-o", killed, "--from", "perm"], env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+perm_jobs = os.path.join(killed, "jobs", "perm")
+deadline = time.time() + 300
+while time.time() < deadline and proc.poll() is None and (not os.path.isdir(perm_jobs) or len(os.listdir(perm_jobs)) < 8):
+    time.sleep(0.02)
+proc.send_signal(signal.SIGKILL)
+proc.wait()
+done_before = len(os.listdir(perm_jobs)) if os.path.isdir(perm_jobs) else 0
+res = run("reproduce", scene, "-o", killed)
+if res.returncode != 0:
+    failures.append(f"rerun after the kill failed: {res.stderr}")
+else:
+    if not 0 < done_before < 48:
+        failures.append(f"the kill came at {done_before} of 48 perm jobs (the test needs it mid-stage)")
+    if stages(res)["perm"] != "run" or stages(res)["shear"] != "skipped":
+        failures.append(f"rerun after the kill: {stages(res)}")
+    if headline(killed) != values:
+        failures.append(f"results after the kill differ: {headline(killed)} vs {values}")
+
+
+# bad input
+def expect_bad(label, args, must_mention):
+    res = run(*args)
+    failures.extend(one_line_failure(label, res, must_mention))
+    if res.returncode != 2:
+        failures.append(f"{label}: exit code {res.returncode}, not 2")
+
+
+expect_bad("unknown stage", ["reproduce", scene, "-o", out, "--from", "lbm"], "unknown stage 'lbm'")
+bad_key = os.path.join(work, "bad_key.toml")
+open(bad_key, "w").write(open(scene).read().replace("refine = 8", "refine = 8\nvoxels = 3"))
+expect_bad("unknown campaign key", ["reproduce", bad_key, "-o", os.path.join(work, "bad1")], "bad_key.toml:")
+bad_strain = os.path.join(work, "bad_strain.toml")
+open(bad_strain, "w").write(open(scene).read().replace("strains = [0.0, 0.04]", "strains = [0.0, 0.03]"))
+expect_bad("strain not a snapshot", ["reproduce", bad_strain, "-o", os.path.join(work, "bad2")], "not a snapshot")
+expect_bad("only without inputs", ["reproduce", scene, "-o", os.path.join(work, "empty"), "--only", "perm"], "--only perm")
+
+shutil.rmtree(work, ignore_errors=True)
+if failures:
+    print("\n".join(failures))
+    sys.exit(1)
+print("reproduce CLI: all checks passed")
