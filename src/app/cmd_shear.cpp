@@ -18,6 +18,8 @@
 #include "core/atomic_file.hpp"
 #include "core/csv_table.hpp"
 #include "core/error.hpp"
+#include "pipeline/campaign_settings.hpp"
+#include "pipeline/stage_ledger.hpp"
 #include <fmt/format.h>
 #include "dem/shear_scene.hpp"
 #include "shear_output.hpp"
@@ -313,7 +315,9 @@ nlohmann::json run_shear(const ShearOptions& opt, bool quiet) {
                             {"shear_loop_s", loop_s},
                             {"seconds_per_step", steps_run > 0 ? loop_s / static_cast<double>(steps_run) : 0.0},
                             {"particle_steps_per_s", loop_s > 0 ? static_cast<double>(sh.world().particles().size() * static_cast<std::size_t>(steps_run)) / loop_s : 0.0},
-                            {"threads", omp_get_max_threads()}};
+                            {"threads", omp_get_max_threads()},
+                            // the scene as run (overrides applied, [campaign] left out): lets `reproduce` adopt this run
+                            {"scene_fingerprint", pipeline::fingerprint_of(pipeline::shear_scene_text(opt.scene, opt.overrides))}};
   try {
     summary["band"] = analyse_shear_run(run, MicroOptions{});
   } catch (const std::exception& e) {

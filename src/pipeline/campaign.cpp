@@ -167,6 +167,10 @@ void shear_stage(Context& c) {
   // the scene as the shear run reads it; not the thread count (another count gives another, equally
   // valid band: a rerun with other threads keeps the run it has)
   const std::string fp = fingerprint_of(shear_scene_text(c.request.scene, c.request.overrides));
+  // a finished `shearperm shear` run of this very scene placed in OUT/shear/ is adopted
+  if (!c.ledger.up_to_date("shear", fp) && fs::exists(c.run / "band.json") && fs::exists(c.run / "summary.json") &&
+      read_json(c.run / "summary.json").value("scene_fingerprint", "") == fp)
+    c.ledger.record("shear", fp, false, 0.0);
   stage(c, "shear", fp, {c.run / "summary.json", c.run / "band.json"}, [&] {
     // a checkpoint of this very run is continued; one of another scene is not
     const bool same_run = c.ledger.stages().contains("shear") && c.ledger.stages()["shear"].value("fingerprint", "") == fp;

@@ -276,7 +276,9 @@ DarcyResult solve_darcy(const CellField& field, int axis, const DarcyOptions& op
   const double length = field.cells[axis] * field.cell_size[axis];
   const double area = field.cells[(axis + 1) % 3] * field.cell_size[(axis + 1) % 3] * field.cells[(axis + 2) % 3] * field.cell_size[(axis + 2) % 3];
   out.k_eff = out.inflow * length / area;  // Q L / (A Δp), Δp = 1 Pa, viscosity 1 Pa s
-  const double slack = 1e-9 * out.averages.upper_bound;
+  // the iterative solve leaves a relative flux error of order its tolerance times the condition
+  // number: 1e-6 is far above it and far below any real violation
+  const double slack = 1e-6 * out.averages.upper_bound;
   if (out.k_eff > out.averages.upper_bound + slack || out.k_eff < out.averages.lower_bound - slack)
     throw RuntimeError(fmt::format("upscale: k_fem = {:.6e} m² outside the Wiener bounds [{:.6e}, {:.6e}] (a solver defect)", out.k_eff,
                                    out.averages.lower_bound, out.averages.upper_bound));

@@ -3,7 +3,8 @@
 - the whole campaign runs; every stage is recorded as run; results.json holds a finite value for
   every headline number; cells.json places the nine band-block cells on a 3 x 3 grid of pitch
   one cell size (Table 1) and three host cells outside it; cells.csv has a row per cell, strain and axis;
-- an unchanged rerun skips every stage and rewrites no job file;
+- an unchanged rerun skips every stage and rewrites no job file; a finished shear run of the same
+  scene copied into a new OUT/shear/ is adopted (--only band runs on it);
 - a changed LBM setting reruns perm and everything after it, nothing before;
 - a campaign killed by SIGKILL during perm and rerun gives the same results.json as an
   uninterrupted one (wall times aside);
@@ -92,6 +93,13 @@ res = run("reproduce", scene, "-o", changed, "--set", "campaign.tolerance=2e-5")
 expected = {"shear": "skipped", "band": "skipped", "voxelize": "skipped", "morph": "skipped", "perm": "run", "upscale": "run", "kc": "run", "results": "run"}
 if res.returncode != 0 or stages(res) != expected:
     failures.append(f"changed perm tolerance: {stages(res) if res.returncode == 0 else res.stderr}")
+
+# a finished shear run of the same scene placed in OUT/shear/ is adopted, not rerun
+adopted = os.path.join(work, "adopted")
+shutil.copytree(os.path.join(out, "shear"), os.path.join(adopted, "shear"))
+res = run("reproduce", scene, "-o", adopted, "--only", "band")
+if res.returncode != 0 or stages(res).get("band") != "run" or "shear" in stages(res):
+    failures.append(f"adopting a shear run: {stages(res) if res.returncode == 0 else res.stderr}")
 
 # killed during perm, rerun: the same results
 killed = os.path.join(work, "killed")
