@@ -301,10 +301,12 @@ FlowField solve_flow_stored_as(const FluidDomain& d, const FlowSettings& s) {
   out.steps = std::min(out.steps, s.max_steps);
   // dissipation from the populations the next step would collide (fixed node order: deterministic)
   if (open) fill_ghosts(d, s, a);
+  out.node_dissipation.resize(N);
   for (std::size_t n = 0; n < N; ++n) {
     double f[kQ];
     for (int q = 0; q < kQ; ++q) f[q] = static_cast<double>(a[pull[q * N + n]]) + kW[q];
-    out.dissipation += local_dissipation(f, s.relaxation, s.force);
+    out.node_dissipation[n] = local_dissipation(f, s.relaxation, s.force);
+    out.dissipation += out.node_dissipation[n];
   }
   return out;
 }

@@ -55,6 +55,7 @@ struct FlowField {
   // non-equilibrium second moment, ε = -3ω+/(2ρ) Σ_q c c (f_q - f_q^eq) (the O(F u) forcing correction
   // is dropped: it is ~1e-4 of the moment at the velocities used)
   double dissipation = 0;
+  std::vector<double> node_dissipation;  // the same 2 ε_ij ε_ij per fluid node (its sum is `dissipation`)
 };
 
 /// Largest Mach number tolerated before a run is stopped (compressibility error grows as Ma²).

@@ -16,7 +16,7 @@ Subcommand add_reproduce(CLI::App& root, const GlobalOptions& global) {
   CLI::App* cmd = root.add_subcommand("reproduce", "the paper's campaign: shear, unit cells over strain, pore measures, LBM, upscaling, Kozeny-Carman, results.json");
   cmd->add_option("scene", o->scene, "scene file SCENE.toml (its [campaign] section, docs/formats.md)")->required()->check(CLI::ExistingFile);
   cmd->add_option("-o,--output", o->out, "campaign directory OUT/")->required();
-  cmd->add_option("--from", o->from, "rerun this stage and every later one (shear, band, voxelize, morph, perm, upscale, kc, results)");
+  cmd->add_option("--from", o->from, "rerun this stage and every later one (shear, band, voxelize, morph, perm, upscale, kc, rev, results)");
   cmd->add_option("--only", o->only, "run this stage alone (the earlier ones must be up to date)");
   cmd->add_option("--set", o->overrides, "override a scene key, e.g. --set campaign.voxel=0.05e-3");
   return {cmd, [o, &global] {

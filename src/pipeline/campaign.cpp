@@ -19,6 +19,7 @@
 #include "pipeline/campaign_settings.hpp"
 #include "pipeline/headline.hpp"
 #include "pipeline/job_queue.hpp"
+#include "pipeline/rev.hpp"
 #include "pipeline/stage_ledger.hpp"
 #include "upscale/darcy_fem.hpp"
 #include "upscale/kozeny_carman.hpp"
@@ -399,6 +400,57 @@ void kc_stage(Context& c, const std::vector<Cell>& cells) {
   });
 }
 
+/// The REV cells: the middle cell of the band row and of the host row (the paper's Fig. 11 pair).
+std::vector<Cell> rev_cells(const std::vector<Cell>& cells) {
+  std::vector<Cell> out;
+  for (const char* zone : {"shear band", "host matrix"}) {
+    std::vector<Cell> row;
+    for (const Cell& c : cells)
+      if (c.zone == zone) row.push_back(c);
+    if (!row.empty()) out.push_back(row[row.size() / 2]);
+  }
+  return out;
+}
+
+void rev_stage(Context& c, const std::vector<Cell>& cells) {
+  const CampaignSettings& s = c.settings;
+  std::string text = c.fingerprint.at("voxelize") + fmt::format("\nrev {} {:.17g} {} {:.17g} {} {} {}", s.collision, s.tau, s.boundary, s.tolerance, s.max_steps,
+                                                               kAxisName[s.axes.front()], s.rev_points);
+  for (double r : s.rev_strains) text += fmt::format(" {:.6f}", r);
+  const std::vector<Cell> pair = rev_cells(cells);
+  const std::size_t n = pair.size() * s.rev_strains.size();
+  stage(c, "rev", fingerprint_of(text), {c.request.out / "rev.csv"}, [&] {
+    const int axis = s.axes.front();
+    const auto cell_of = [&](std::size_t i) -> const Cell& { return pair[i % pair.size()]; };
+    const auto strain_of = [&](std::size_t i) { return s.rev_strains[i / pair.size()]; };
+    const JobCounts counts = cached_jobs(c, "rev", n, [&](std::size_t i) { return perm_key(cell_of(i), strain_of(i), axis); }, [&](std::size_t i) {
+      // the solve of the perm stage again, keeping its dissipation field
+      const voxel::Image image = voxel::read_metaimage(image_path(c, cell_of(i), strain_of(i)));
+      lbm::PermeabilityRequest r;
+      r.n = image.grid.n, r.solid = image.data, r.dx = image.grid.dx, r.axis = axis;
+      r.collision = s.collision == "bgk" ? lbm::Collision::bgk : lbm::Collision::trt, r.tau = s.tau;
+      r.boundary = s.boundary == "periodic" ? lbm::Boundary::periodic : lbm::Boundary::pressure;
+      r.tolerance = s.tolerance, r.max_steps = s.max_steps;
+      const lbm::PermeabilityResult p = lbm::compute_permeability(r);
+      nlohmann::json curve = nlohmann::json::array();
+      if (p.percolating)
+        for (const RevPoint& q : rev_curve(p, s.rev_points))
+          curve.push_back({{"edge_voxels", q.edge_voxels}, {"edge_m", static_cast<double>(q.edge_voxels) * image.grid.dx}, {"edge_fraction", q.edge_fraction},
+                           {"normalized_dissipation", q.normalized_dissipation}});
+      return nlohmann::json{{"curve", curve}, {"k", p.k}, {"converged", p.converged}};
+    });
+    std::string csv = "cell,zone,strain,axis,edge_voxels,edge_m,edge_fraction,normalized_dissipation\n";
+    for (std::size_t i = 0; i < n; ++i) {
+      const nlohmann::json result = job_result(c, "rev", perm_key(cell_of(i), strain_of(i), axis));  // kept alive over the loop
+      for (const auto& q : result.at("curve"))
+        csv += fmt::format("{},{},{:.3f},{},{},{:.9g},{:.6g},{:.6g}\n", cell_of(i).id, cell_of(i).zone, strain_of(i), kAxisName[axis], q.at("edge_voxels").get<long>(),
+                           q.at("edge_m").get<double>(), q.at("edge_fraction").get<double>(), q.at("normalized_dissipation").get<double>());
+    }
+    write_file_atomic(c.request.out / "rev.csv", [&](std::ostream& os) { os << csv; });
+    return counts;
+  });
+}
+
 void results_stage(Context& c, const std::vector<Cell>& cells) {
   std::string text;
   for (const auto& [name, fp] : c.fingerprint) text += name + " " + fp + "\n";
@@ -425,7 +477,7 @@ void results_stage(Context& c, const std::vector<Cell>& cells) {
 }  // namespace
 
 const std::vector<std::string>& campaign_stages() {
-  static const std::vector<std::string> s = {"shear", "band", "voxelize", "morph", "perm", "upscale", "kc", "results"};
+  static const std::vector<std::string> s = {"shear", "band", "voxelize", "morph", "perm", "upscale", "kc", "rev", "results"};
   return s;
 }
 
@@ -445,6 +497,7 @@ nlohmann::json run_campaign(const CampaignRequest& request) {
   perm_stage(c, cells);
   upscale_stage(c, cells);
   kc_stage(c, cells);
+  rev_stage(c, cells);
   results_stage(c, cells);
   nlohmann::json out = fs::exists(request.out / "results.json") ? read_json(request.out / "results.json") : nlohmann::json::object();
   out["stages"] = c.stage_report;

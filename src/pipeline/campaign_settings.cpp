@@ -1,5 +1,6 @@
 #include "pipeline/campaign_settings.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -61,7 +62,7 @@ CampaignSettings load_campaign_settings(const std::filesystem::path& scene, cons
   const toml::table empty;
   if (node && !node->as_table()) rd.fail(*node, "'campaign' must be a [campaign] table");
   const toml::table& t = node ? *node->as_table() : empty;
-  rd.only_keys(t, "campaign", {"strains", "voxel", "axes", "collision", "tau", "boundary", "tolerance", "max_steps", "refine", "kc_space", "jobs"});
+  rd.only_keys(t, "campaign", {"strains", "voxel", "axes", "collision", "tau", "boundary", "tolerance", "max_steps", "refine", "kc_space", "jobs", "rev_strains", "rev_points"});
   c.strains = number_list(rd, t, "strains", c.strains);
   check_strains(rd, root, t, c.strains);
   c.voxel = rd.number(t, "voxel").value_or(c.voxel);
@@ -86,6 +87,15 @@ CampaignSettings load_campaign_settings(const std::filesystem::path& scene, cons
   const double jobs = rd.number(t, "jobs").value_or(0.0);
   if (jobs < 0 || jobs != std::floor(jobs)) rd.fail(*t.get("jobs"), "'jobs' must be a whole number >= 0 (0: one per core)");
   c.jobs = static_cast<int>(jobs);
+  c.rev_strains = number_list(rd, t, "rev_strains", {c.strains.front(), c.strains[c.strains.size() / 2], c.strains.back()});
+  for (double r : c.rev_strains)
+    if (std::none_of(c.strains.begin(), c.strains.end(), [&](double s) { return std::abs(s - r) < 1e-9; }))
+      rd.fail(*t.get("rev_strains"), "rev strain " + std::to_string(r) + " is not among the campaign strains", "give rev_strains from 'strains'");
+  std::sort(c.rev_strains.begin(), c.rev_strains.end());
+  c.rev_strains.erase(std::unique(c.rev_strains.begin(), c.rev_strains.end()), c.rev_strains.end());
+  const double points = rd.number(t, "rev_points").value_or(c.rev_points);
+  if (!(points >= 1 && points <= 64) || points != std::floor(points)) rd.fail(*t.get("rev_points"), "'rev_points' must be a whole number in 1..64");
+  c.rev_points = static_cast<int>(points);
   return c;
 }
 

@@ -19,6 +19,8 @@ struct CampaignSettings {
   int refine = 16;                  // Q1 elements per cell edge in x and y (one through z) of the band block
   std::string kc_space = "linear";  // Kozeny-Carman least squares of k ("linear") or ln k ("log")
   int jobs = 0;                     // concurrent single-threaded solves; 0: one per core
+  std::vector<double> rev_strains;  // REV curves at these strains (among `strains`); empty: first, middle, last
+  int rev_points = 8;               // sub-cubes per REV curve
 };
 
 /// Reads [campaign] from `scene` with `--set campaign.key=value` overrides; a scene without the

@@ -12,6 +12,7 @@
 
 #include "pipeline/headline.hpp"
 #include "pipeline/job_queue.hpp"
+#include "pipeline/rev.hpp"
 #include "pipeline/stage_ledger.hpp"
 
 namespace shearperm::pipeline {
@@ -86,6 +87,35 @@ TEST(Headline, ClosestAverageIsTheNearestInRatio) {
   EXPECT_EQ(closest_average(3.5, a), "arithmetic");
   EXPECT_EQ(closest_average(1.1, a), "harmonic");
   EXPECT_EQ(closest_average(0.0, a), "none");
+}
+
+}  // namespace
+}  // namespace shearperm::pipeline
+
+namespace shearperm::pipeline {
+namespace {
+
+TEST(Rev, SlitFlowDissipationFollowsTheSquareOfTheDistanceFromTheMidPlane) {
+  // plane Poiseuille flow along x between solid layers j = 0 and j = 23 (fully periodic, body
+  // force): 2 ε:ε ∝ (du/dy)² ∝ (y - y_c)², so a centred cube of half-edge a voxels holds the mean
+  // Σ_{m=1..a} (m - 1/2)² / a = (4a² - 1) / 12, and the whole domain (22 fluid layers of 24) the mean
+  // 2 × 11 (4·11² - 1) / 12 / 24. Exact for the parabola; the LBM's local strain rate is
+  // second-order accurate in the bulk.
+  lbm::PermeabilityRequest q;
+  q.n = {16, 24, 16};  // cubes up to 16 voxels: half-edges up to 8 of the 11 fluid layers each side
+  q.solid.assign(16 * 24 * 16, 0);
+  for (int k = 0; k < 16; ++k)
+    for (int i = 0; i < 16; ++i) q.solid[i + 16 * (0 + 24 * k)] = q.solid[i + 16 * (23 + 24 * k)] = 1;
+  q.axis = 0, q.boundary = lbm::Boundary::periodic, q.tolerance = 1e-7, q.max_steps = 200000;
+  const lbm::PermeabilityResult r = lbm::compute_permeability(q);
+  ASSERT_TRUE(r.converged);
+  const double cell = 2.0 * 11 * (4.0 * 121 - 1) / 12 / 24;
+  for (const RevPoint& p : rev_curve(r, 4)) {
+    const double a = static_cast<double>(p.edge_voxels) / 2;
+    const double fluid_layers = std::min(a, 11.0);
+    const double cube = fluid_layers * (4 * fluid_layers * fluid_layers - 1) / 12 / a;
+    EXPECT_NEAR(p.normalized_dissipation, cube / cell, 0.03 * cube / cell + 1e-3) << p.edge_voxels << " voxels";
+  }
 }
 
 }  // namespace

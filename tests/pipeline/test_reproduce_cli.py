@@ -3,9 +3,10 @@
 - the whole campaign runs; every stage is recorded as run; results.json holds a finite value for
   every headline number; cells.json places the nine band-block cells on a 3 x 3 grid of pitch
   one cell size (Table 1) and three host cells outside it; cells.csv has a row per cell, strain and axis;
+  rev.csv a curve of 8 cubes per REV cell and strain, ending at 1;
 - an unchanged rerun skips every stage and rewrites no job file; a finished shear run of the same
   scene copied into a new OUT/shear/ is adopted (--only band runs on it);
-- a changed LBM setting reruns perm and everything after it, nothing before;
+- a changed LBM setting reruns perm and everything after it (rev too), nothing before;
 - a campaign killed by SIGKILL during perm and rerun gives the same results.json as an
   uninterrupted one (wall times aside);
 - bad input (an unknown stage, an unknown [campaign] key, a strain that is not a snapshot, --only
@@ -80,6 +81,12 @@ with open(os.path.join(out, "cells.csv")) as f:
 if len(rows) != 12 * 2 * 2 or not all(float(r["k"]) > 0 and r["converged"] == "1" for r in rows):
     failures.append(f"cells.csv: {len(rows)} rows, k > 0 and converged in {sum(float(r['k']) > 0 and r['converged'] == '1' for r in rows)}")
 
+with open(os.path.join(out, "rev.csv")) as f:
+    rev = list(csv.DictReader(f))
+# two cells (band, host) x two strains, 8 cubes each; the whole cell is 1 by definition
+if len(rev) != 2 * 2 * 8 or not all(abs(float(r["normalized_dissipation"]) - 1) < 1e-9 for r in rev if r["edge_fraction"] == "1"):
+    failures.append(f"rev.csv: {len(rev)} rows")
+
 # unchanged rerun: nothing runs, no job file rewritten
 before = job_files(out)
 res = run("reproduce", scene, "-o", out)
@@ -90,7 +97,7 @@ if res.returncode != 0 or set(stages(res).values()) != {"skipped"} or job_files(
 changed = os.path.join(work, "changed")
 shutil.copytree(out, changed)
 res = run("reproduce", scene, "-o", changed, "--set", "campaign.tolerance=2e-5")
-expected = {"shear": "skipped", "band": "skipped", "voxelize": "skipped", "morph": "skipped", "perm": "run", "upscale": "run", "kc": "run", "results": "run"}
+expected = {"shear": "skipped", "band": "skipped", "voxelize": "skipped", "morph": "skipped", "perm": "run", "upscale": "run", "kc": "run", "rev": "run", "results": "run"}
 if res.returncode != 0 or stages(res) != expected:
     failures.append(f"changed perm tolerance: {stages(res) if res.returncode == 0 else res.stderr}")
 
