@@ -337,22 +337,26 @@ std::vector<double> cell_permeabilities(const Context& c, const std::vector<Cell
   return k;
 }
 
+/// FEM over the 3 x 3 x 1 band block at `strain` along `axis`: cells in x (i) and y (j: lower
+/// transition, band, upper transition), each isotropic with its k along the solved axis.
+upscale::DarcyResult band_block_fem(const Context& c, const std::vector<Cell>& cells, double strain, int axis) {
+  upscale::CellField field = upscale::uniform_field({3, 3, 1}, Eigen::Vector3d::Constant(cells.front().size), Eigen::Matrix3d::Zero());
+  const std::vector<double> k = cell_permeabilities(c, cells, strain, axis);
+  for (std::size_t i = 0; i < cells.size(); ++i)
+    if (cells[i].block_i >= 0) field.k[field.index(cells[i].block_i, cells[i].block_j, 0)] = k[i] * Eigen::Matrix3d::Identity();
+  upscale::validate(field, (c.request.out / "cells.csv").string());
+  upscale::DarcyOptions o;
+  o.refine = {c.settings.refine, c.settings.refine, 1};
+  return upscale::solve_darcy(field, axis, o);
+}
+
 void upscale_stage(Context& c, const std::vector<Cell>& cells) {
   stage(c, "upscale", fingerprint_of(c.fingerprint.at("perm") + fmt::format("\nrefine {}", c.settings.refine)),
         {c.request.out / "upscale.csv", c.request.out / "anisotropy.csv"}, [&] {
     std::string csv = "strain,axis,k_fem,k_arithmetic,k_geometric,k_harmonic,closest_average,flux_mismatch,open_path\n";
     for (double strain : c.settings.strains)
       for (int axis : c.settings.axes) {
-        // the band block: 3 x 3 x 1 cells in x (i) and y (j: lower transition, band, upper
-        // transition); each cell isotropic with its k along the solved axis
-        upscale::CellField field = upscale::uniform_field({3, 3, 1}, Eigen::Vector3d::Constant(cells.front().size), Eigen::Matrix3d::Zero());
-        const std::vector<double> k = cell_permeabilities(c, cells, strain, axis);
-        for (std::size_t i = 0; i < cells.size(); ++i)
-          if (cells[i].block_i >= 0) field.k[field.index(cells[i].block_i, cells[i].block_j, 0)] = k[i] * Eigen::Matrix3d::Identity();
-        upscale::validate(field, (c.request.out / "cells.csv").string());
-        upscale::DarcyOptions o;
-        o.refine = {c.settings.refine, c.settings.refine, 1};
-        const upscale::DarcyResult r = upscale::solve_darcy(field, axis, o);
+        const upscale::DarcyResult r = band_block_fem(c, cells, strain, axis);
         csv += fmt::format("{:.3f},{},{:.9g},{:.9g},{:.9g},{:.9g},{},{:.3g},{}\n", strain, kAxisName[axis], r.k_eff, r.averages.arithmetic, r.averages.geometric,
                            r.averages.harmonic, closest_average(r.k_eff, r.averages), r.flux_mismatch, r.open_path ? 1 : 0);
       }
@@ -451,6 +455,50 @@ void rev_stage(Context& c, const std::vector<Cell>& cells) {
   });
 }
 
+/// The band block as one image: the union of its nine cells.
+voxel::Box block_box(const std::vector<Cell>& cells) {
+  voxel::Box b;
+  b.lo = {1e300, 1e300, 1e300}, b.hi = {-1e300, -1e300, -1e300};
+  for (const Cell& cell : cells)
+    if (cell.block_i >= 0)
+      for (int a = 0; a < 3; ++a) b.lo[a] = std::min(b.lo[a], cell.centre[a] - 0.5 * cell.size), b.hi[a] = std::max(b.hi[a], cell.centre[a] + 0.5 * cell.size);
+  return b;
+}
+
+void block_stage(Context& c, const std::vector<Cell>& cells) {
+  const CampaignSettings& s = c.settings;
+  std::string text = c.fingerprint.at("perm") + c.fingerprint.at("upscale") + fmt::format("\nblock {}", s.block);
+  const std::size_t n = s.block ? s.strains.size() * s.axes.size() : 0;
+  const auto strain_of = [&](std::size_t i) { return s.strains[i / s.axes.size()]; };
+  const auto axis_of = [&](std::size_t i) { return s.axes[i % s.axes.size()]; };
+  const auto key = [&](std::size_t i) { return fmt::format("s{}_{}", strain_label(strain_of(i)), kAxisName[axis_of(i)]); };
+  stage(c, "block", fingerprint_of(text), {c.request.out / "block.csv"}, [&] {
+    std::map<double, Snapshot> snapshots;
+    for (std::size_t i = 0; i < n; ++i)
+      if (!c.ledger.job("block", key(i), c.fingerprint.at("block")) && !snapshots.count(strain_of(i))) snapshots.emplace(strain_of(i), read_snapshot(c.run, strain_of(i)));
+    const JobCounts counts = cached_jobs(c, "block", n, key, [&](std::size_t i) {
+      // a direct LBM solve of the whole 3 x 3 x 1 block (beyond the paper): the ground truth of its upscaling
+      const Snapshot& snap = snapshots.at(strain_of(i));
+      voxel::VoxelizeSpec spec;
+      spec.box = block_box(cells), spec.dx = s.voxel, spec.periodic = {true, false, true}, spec.cell = snap.box;
+      const voxel::Image image = voxel::voxelize(snap.spheres, spec);
+      return permeability_of(image, axis_of(i), s);
+    });
+    std::string csv = "strain,axis,k_block,k_fem,k_arithmetic,k_geometric,k_harmonic,fem_over_block,closest_to_block,converged,steps\n";
+    for (std::size_t i = 0; i < n; ++i) {
+      const nlohmann::json b = job_result(c, "block", key(i));
+      const upscale::DarcyResult r = band_block_fem(c, cells, strain_of(i), axis_of(i));
+      const double kb = b.at("k").get<double>();
+      upscale::CellAverages against_block = r.averages;
+      csv += fmt::format("{:.3f},{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.6g},{},{},{}\n", strain_of(i), kAxisName[axis_of(i)], kb, r.k_eff, r.averages.arithmetic,
+                         r.averages.geometric, r.averages.harmonic, kb > 0 ? r.k_eff / kb : 0.0, closest_average(kb, against_block),
+                         b.at("converged").get<bool>() ? 1 : 0, b.at("steps").get<long>());
+    }
+    write_file_atomic(c.request.out / "block.csv", [&](std::ostream& os) { os << csv; });
+    return counts;
+  });
+}
+
 void results_stage(Context& c, const std::vector<Cell>& cells) {
   std::string text;
   for (const auto& [name, fp] : c.fingerprint) text += name + " " + fp + "\n";
@@ -468,6 +516,7 @@ void results_stage(Context& c, const std::vector<Cell>& cells) {
       for (int axis : c.settings.axes) d.k[{strain, axis}] = cell_permeabilities(c, cells, strain, axis);
     }
     d.upscale_csv = c.request.out / "upscale.csv";
+    d.block_csv = c.request.out / "block.csv";
     const nlohmann::json results = headline_results(d);
     write_file_atomic(c.request.out / "results.json", [&](std::ostream& os) { os << results.dump(1) << "\n"; });
     return JobCounts{1, 0};
@@ -477,7 +526,7 @@ void results_stage(Context& c, const std::vector<Cell>& cells) {
 }  // namespace
 
 const std::vector<std::string>& campaign_stages() {
-  static const std::vector<std::string> s = {"shear", "band", "voxelize", "morph", "perm", "upscale", "kc", "rev", "results"};
+  static const std::vector<std::string> s = {"shear", "band", "voxelize", "morph", "perm", "upscale", "kc", "rev", "block", "results"};
   return s;
 }
 
@@ -498,6 +547,7 @@ nlohmann::json run_campaign(const CampaignRequest& request) {
   upscale_stage(c, cells);
   kc_stage(c, cells);
   rev_stage(c, cells);
+  block_stage(c, cells);
   results_stage(c, cells);
   nlohmann::json out = fs::exists(request.out / "results.json") ? read_json(request.out / "results.json") : nlohmann::json::object();
   out["stages"] = c.stage_report;

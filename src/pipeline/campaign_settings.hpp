@@ -21,6 +21,7 @@ struct CampaignSettings {
   int jobs = 0;                     // concurrent single-threaded solves; 0: one per core
   std::vector<double> rev_strains;  // REV curves at these strains (among `strains`); empty: first, middle, last
   int rev_points = 8;               // sub-cubes per REV curve
+  bool block = true;                // direct LBM solve of the whole band block at each strain and axis
 };
 
 /// Reads [campaign] from `scene` with `--set campaign.key=value` overrides; a scene without the

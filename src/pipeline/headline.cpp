@@ -68,16 +68,21 @@ double number_at(const nlohmann::json& j, const std::vector<std::string>& path) 
   return p->is_number() ? p->get<double>() : std::numeric_limits<double>::quiet_NaN();
 }
 
-/// How often each mean was the closest to the FEM over the rows of upscale.csv.
-nlohmann::json closest_counts(const std::filesystem::path& csv) {
+/// How often each mean was the closest to the FEM (upscale.csv, column 6) or to the block solve
+/// (block.csv, column 8) over the rows.
+nlohmann::json closest_counts(const std::filesystem::path& csv, std::size_t column) {
   std::ifstream in(csv);
+  if (!in) return nullptr;
   std::string line;
   std::getline(in, line);  // header
   std::map<std::string, int> count{{"arithmetic", 0}, {"geometric", 0}, {"harmonic", 0}};
   while (std::getline(in, line)) {
     const auto f = split(line, ',');
-    if (f.size() > 6) ++count[std::string(f[6])];
+    if (f.size() > column) ++count[std::string(f[column])];
   }
+  int rows = 0;
+  for (const auto& [name, n] : count) rows += n;
+  if (rows == 0) return nullptr;  // nothing solved (e.g. block = false)
   std::string best = "geometric";
   for (const auto& [name, n] : count)
     if (n > count[best]) best = name;
@@ -135,7 +140,7 @@ nlohmann::json headline_results(const CampaignData& d) {
       if (kx->second[i] > 0 && ky->second[i] > 0) a.push_back(ky->second[i] / kx->second[i]);
     rows.push_back(entry("mean_anisotropy_ky_over_kx", mean_of(a)));
   }
-  return {{"headline", rows}, {"closest_average_to_fem", closest_counts(d.upscale_csv)}, {"last_strain", d.strains[last]},
+  return {{"headline", rows}, {"closest_average_to_fem", closest_counts(d.upscale_csv, 6)}, {"closest_average_to_block", closest_counts(d.block_csv, 8)}, {"last_strain", d.strains[last]},
           {"tolerances", "src/pipeline/headline.cpp kTable: the paper's own spread where it gives one, else the sample-to-sample scatter"}};
 }
 

@@ -23,7 +23,7 @@ struct CampaignData {
   std::vector<std::string> zones;                       // per cell
   std::vector<std::vector<nlohmann::json>> morph;       // [strain][cell]
   std::map<std::pair<double, int>, std::vector<double>> k;  // (strain, axis) -> k per cell
-  std::filesystem::path upscale_csv;
+  std::filesystem::path upscale_csv, block_csv;
 };
 
 /// {"headline": [{name, value, paper, low, high, within, what}], "tolerances": "..."}; a value the

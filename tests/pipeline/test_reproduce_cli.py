@@ -3,7 +3,8 @@
 - the whole campaign runs; every stage is recorded as run; results.json holds a finite value for
   every headline number; cells.json places the nine band-block cells on a 3 x 3 grid of pitch
   one cell size (Table 1) and three host cells outside it; cells.csv has a row per cell, strain and axis;
-  rev.csv a curve of 8 cubes per REV cell and strain, ending at 1;
+  rev.csv a curve of 8 cubes per REV cell and strain, ending at 1; block.csv the direct LBM solve of
+  the band block per strain and axis, within 20% of its FEM upscaling;
 - an unchanged rerun skips every stage and rewrites no job file; a finished shear run of the same
   scene copied into a new OUT/shear/ is adopted (--only band runs on it);
 - a changed LBM setting reruns perm and everything after it (rev too), nothing before;
@@ -87,6 +88,12 @@ with open(os.path.join(out, "rev.csv")) as f:
 if len(rev) != 2 * 2 * 8 or not all(abs(float(r["normalized_dissipation"]) - 1) < 1e-9 for r in rev if r["edge_fraction"] == "1"):
     failures.append(f"rev.csv: {len(rev)} rows")
 
+with open(os.path.join(out, "block.csv")) as f:
+    block_rows = list(csv.DictReader(f))
+# the direct solve of the band block, per strain and axis, beside its FEM upscaling (within 20%)
+if len(block_rows) != 4 or not all(r["converged"] == "1" and 0.8 < float(r["fem_over_block"]) < 1.25 for r in block_rows):
+    failures.append(f"block.csv: {block_rows}")
+
 # unchanged rerun: nothing runs, no job file rewritten
 before = job_files(out)
 res = run("reproduce", scene, "-o", out)
@@ -97,7 +104,7 @@ if res.returncode != 0 or set(stages(res).values()) != {"skipped"} or job_files(
 changed = os.path.join(work, "changed")
 shutil.copytree(out, changed)
 res = run("reproduce", scene, "-o", changed, "--set", "campaign.tolerance=2e-5")
-expected = {"shear": "skipped", "band": "skipped", "voxelize": "skipped", "morph": "skipped", "perm": "run", "upscale": "run", "kc": "run", "rev": "run", "results": "run"}
+expected = {"shear": "skipped", "band": "skipped", "voxelize": "skipped", "morph": "skipped", "perm": "run", "upscale": "run", "kc": "run", "rev": "run", "block": "run", "results": "run"}
 if res.returncode != 0 or stages(res) != expected:
     failures.append(f"changed perm tolerance: {stages(res) if res.returncode == 0 else res.stderr}")
 
