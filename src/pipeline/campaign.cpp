@@ -16,6 +16,7 @@
 #include "core/error.hpp"
 #include "core/parse.hpp"
 #include "lbm/permeability.hpp"
+#include "openfoam_case/foam_permeability.hpp"
 #include "pipeline/campaign_settings.hpp"
 #include "pipeline/headline.hpp"
 #include "pipeline/job_queue.hpp"
@@ -25,6 +26,8 @@
 #include "upscale/kozeny_carman.hpp"
 #include "voxel/metaimage_io.hpp"
 #include "voxel/morphology.hpp"
+#include "voxel/periodic_images.hpp"
+#include "voxel/surface_reference.hpp"
 #include "voxel/voxelize.hpp"
 
 namespace shearperm::pipeline {
@@ -499,6 +502,91 @@ void block_stage(Context& c, const std::vector<Cell>& cells) {
   });
 }
 
+bool wants(const CampaignSettings& s, const std::string& code) { return std::find(s.crosschecks.begin(), s.crosschecks.end(), code) != s.crosschecks.end(); }
+
+voxel::VoxelizeSpec cell_spec(const Cell& cell, const Snapshot& snap, double dx) {
+  voxel::VoxelizeSpec spec;
+  for (int a = 0; a < 3; ++a) spec.box.lo[a] = cell.centre[a] - 0.5 * cell.size, spec.box.hi[a] = cell.centre[a] + 0.5 * cell.size;
+  spec.dx = dx, spec.periodic = {true, false, true}, spec.cell = snap.box;
+  return spec;
+}
+
+/// External codes on a subset of the cells (docs/formats.md): OpenVDB's voxelizer on the first band
+/// cell at every strain (voxels that differ from the seed fill), CGAL's surface area of the middle
+/// band and host cells at the last strain against the Crofton estimate, OpenFOAM's permeability of
+/// the same two cells along the first axis against the LBM's (and the band/host ratio by both).
+/// A code this build or machine lacks is reported as skipped with the reason.
+void crosschecks_stage(Context& c, const std::vector<Cell>& cells) {
+  const CampaignSettings& s = c.settings;
+  std::string text = c.fingerprint.at("perm") + "\ncrosschecks";
+  for (const std::string& code : s.crosschecks) text += " " + code;
+  stage(c, "crosschecks", fingerprint_of(text), {c.request.out / "crosschecks.json"}, [&] {
+    nlohmann::json out = nlohmann::json::object();
+    const double last = s.strains.back();
+    const std::vector<Cell> pair = rev_cells(cells);
+    const int axis = s.axes.front();
+    if (wants(s, "openvdb")) {
+      if (!voxel::openvdb_available()) {
+        out["openvdb"] = {{"skipped", "this build has no OpenVDB"}};
+      } else {
+        nlohmann::json rows = nlohmann::json::array();
+        for (double strain : s.strains) {
+          const Snapshot snap = read_snapshot(c.run, strain);
+          voxel::VoxelizeSpec spec = cell_spec(cells.front(), snap, s.voxel);
+          spec.method = voxel::VoxelMethod::openvdb;
+          const voxel::Image ours = voxel::read_metaimage(image_path(c, cells.front(), strain));
+          rows.push_back({{"cell", cells.front().id}, {"strain", strain}, {"voxels", ours.data.size()},
+                          {"voxels_differing", voxel::count_differences(ours, voxel::voxelize(snap.spheres, spec))}});
+        }
+        out["openvdb"] = rows;
+      }
+    }
+    if (wants(s, "cgal")) {
+      if (!voxel::cgal_available()) {
+        out["cgal"] = {{"skipped", "this build has no CGAL"}};
+      } else {
+        const Snapshot snap = read_snapshot(c.run, last);
+        nlohmann::json rows = nlohmann::json::array();
+        for (const Cell& cell : pair) {
+          const voxel::VoxelizeSpec spec = cell_spec(cell, snap, s.voxel);
+          const voxel::Box clip = voxel::voxel_centre_hull(spec.box, s.voxel);  // where the Crofton estimate measures
+          const std::vector<voxel::Sphere> visible = voxel::spheres_meeting_box(snap.spheres, clip, spec.periodic, *spec.cell);
+          const voxel::SurfaceEstimate ref = voxel::union_surface_area_cgal(visible, clip, 2);
+          const double crofton = job_result(c, "morph", cell_key(cell, last)).at("surface_area").get<double>();
+          rows.push_back({{"cell", cell.id}, {"zone", cell.zone}, {"strain", last}, {"area_cgal", ref.area}, {"area_crofton", crofton},
+                          {"crofton_over_cgal", ref.area > 0 ? crofton / ref.area : 0.0}});
+        }
+        out["cgal"] = rows;
+      }
+    }
+    if (wants(s, "openfoam")) {
+      if (foam::openfoam_bashrc().empty()) {
+        out["openfoam"] = {{"skipped", "OpenFOAM not found (install Debian's openfoam: scripts/install-deps.sh)"}};
+      } else {
+        nlohmann::json rows = nlohmann::json::array();
+        std::vector<double> k_foam, k_lbm;
+        for (const Cell& cell : pair) {
+          const voxel::Image image = voxel::read_metaimage(image_path(c, cell, last));
+          foam::FoamRequest r;
+          r.n = image.grid.n, r.solid = image.data, r.dx = image.grid.dx, r.corner = image.grid.origin, r.axis = axis;
+          r.case_dir = c.request.out / "foam" / perm_key(cell, last, axis);
+          const foam::FoamResult f = foam::foam_permeability(r);
+          const double lbm_k = job_result(c, "perm", perm_key(cell, last, axis)).at("k").get<double>();
+          k_foam.push_back(f.k), k_lbm.push_back(lbm_k);
+          rows.push_back({{"cell", cell.id}, {"zone", cell.zone}, {"strain", last}, {"axis", kAxisName[axis]}, {"k_openfoam", f.k}, {"k_lbm", lbm_k},
+                          {"lbm_over_openfoam", f.k > 0 ? lbm_k / f.k : 0.0}, {"converged", f.converged}, {"wall_s", f.wall_s}});
+        }
+        nlohmann::json result = {{"cells", rows}};
+        if (k_foam.size() == 2 && k_foam[1] > 0 && k_lbm[1] > 0)
+          result["band_over_host"] = {{"openfoam", k_foam[0] / k_foam[1]}, {"lbm", k_lbm[0] / k_lbm[1]}};
+        out["openfoam"] = result;
+      }
+    }
+    write_file_atomic(c.request.out / "crosschecks.json", [&](std::ostream& os) { os << out.dump(1) << "\n"; });
+    return JobCounts{1, 0};
+  });
+}
+
 void results_stage(Context& c, const std::vector<Cell>& cells) {
   std::string text;
   for (const auto& [name, fp] : c.fingerprint) text += name + " " + fp + "\n";
@@ -526,7 +614,7 @@ void results_stage(Context& c, const std::vector<Cell>& cells) {
 }  // namespace
 
 const std::vector<std::string>& campaign_stages() {
-  static const std::vector<std::string> s = {"shear", "band", "voxelize", "morph", "perm", "upscale", "kc", "rev", "block", "results"};
+  static const std::vector<std::string> s = {"shear", "band", "voxelize", "morph", "perm", "upscale", "kc", "rev", "block", "crosschecks", "results"};
   return s;
 }
 
@@ -548,6 +636,7 @@ nlohmann::json run_campaign(const CampaignRequest& request) {
   kc_stage(c, cells);
   rev_stage(c, cells);
   block_stage(c, cells);
+  crosschecks_stage(c, cells);
   results_stage(c, cells);
   nlohmann::json out = fs::exists(request.out / "results.json") ? read_json(request.out / "results.json") : nlohmann::json::object();
   out["stages"] = c.stage_report;

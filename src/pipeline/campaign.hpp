@@ -1,13 +1,14 @@
 #pragma once
 // `shearperm reproduce`: the paper's campaign on a shear run, as cached stages (stage_ledger.hpp):
-//   shear → band → voxelize → morph → perm → upscale → kc → rev → block → results
+//   shear → band → voxelize → morph → perm → upscale → kc → rev → block → crosschecks → results
 // shear: the simple shear test (run by the caller: the app owns it); band: the 12 unit cells of
 // RUN/band.json (the paper's Table 1); voxelize: each cell at each campaign strain, seed fill at
 // the campaign voxel; morph: porosity, percolating porosity, Euler 6/26, surface / pore volume;
 // perm: the D3Q19 LBM along each campaign axis; upscale: FEM Darcy over the 3 x 3 x 1 band block
 // beside its averages; kc: Kozeny-Carman over all cells and strains; rev: the normalized dissipation
 // of growing sub-cubes of a band and a host cell (Fig. 11); block: a direct LBM solve of the whole
-// band block against its FEM upscaling and the means; results: the headline numbers
+// band block against its FEM upscaling and the means; crosschecks: OpenVDB, CGAL and OpenFOAM on a
+// subset of the cells; results: the headline numbers
 // beside the paper's, each with its tolerance.
 #include <filesystem>
 #include <functional>

@@ -62,7 +62,7 @@ CampaignSettings load_campaign_settings(const std::filesystem::path& scene, cons
   const toml::table empty;
   if (node && !node->as_table()) rd.fail(*node, "'campaign' must be a [campaign] table");
   const toml::table& t = node ? *node->as_table() : empty;
-  rd.only_keys(t, "campaign", {"strains", "voxel", "axes", "collision", "tau", "boundary", "tolerance", "max_steps", "refine", "kc_space", "jobs", "rev_strains", "rev_points", "block"});
+  rd.only_keys(t, "campaign", {"strains", "voxel", "axes", "collision", "tau", "boundary", "tolerance", "max_steps", "refine", "kc_space", "jobs", "rev_strains", "rev_points", "block", "crosschecks"});
   c.strains = number_list(rd, t, "strains", c.strains);
   check_strains(rd, root, t, c.strains);
   c.voxel = rd.number(t, "voxel").value_or(c.voxel);
@@ -97,6 +97,16 @@ CampaignSettings load_campaign_settings(const std::filesystem::path& scene, cons
   if (!(points >= 1 && points <= 64) || points != std::floor(points)) rd.fail(*t.get("rev_points"), "'rev_points' must be a whole number in 1..64");
   c.rev_points = static_cast<int>(points);
   c.block = rd.flag(t, "block").value_or(c.block);
+  if (const toml::node* n = t.get("crosschecks")) {
+    const toml::array* a = n->as_array();
+    if (!a) rd.fail(*n, "'crosschecks' must be an array of \"openvdb\", \"cgal\", \"openfoam\"");
+    c.crosschecks.clear();
+    for (const toml::node& e : *a) {
+      const auto v = e.value<std::string>();
+      if (!v || (*v != "openvdb" && *v != "cgal" && *v != "openfoam")) rd.fail(*n, "'crosschecks' must hold \"openvdb\", \"cgal\" or \"openfoam\"", "crosschecks = [] for none");
+      c.crosschecks.push_back(*v);
+    }
+  }
   return c;
 }
 

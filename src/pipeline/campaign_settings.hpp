@@ -22,6 +22,7 @@ struct CampaignSettings {
   std::vector<double> rev_strains;  // REV curves at these strains (among `strains`); empty: first, middle, last
   int rev_points = 8;               // sub-cubes per REV curve
   bool block = true;                // direct LBM solve of the whole band block at each strain and axis
+  std::vector<std::string> crosschecks{"openvdb", "cgal", "openfoam"};  // external codes on a subset of cells
 };
 
 /// Reads [campaign] from `scene` with `--set campaign.key=value` overrides; a scene without the

@@ -4,7 +4,8 @@
   every headline number; cells.json places the nine band-block cells on a 3 x 3 grid of pitch
   one cell size (Table 1) and three host cells outside it; cells.csv has a row per cell, strain and axis;
   rev.csv a curve of 8 cubes per REV cell and strain, ending at 1; block.csv the direct LBM solve of
-  the band block per strain and axis, within 20% of its FEM upscaling;
+  the band block per strain and axis, within 20% of its FEM upscaling; crosschecks.json: OpenVDB's
+  voxelizer equals the seed fill, CGAL's areas and OpenFOAM's k are there (or the reason they are not);
 - an unchanged rerun skips every stage and rewrites no job file; a finished shear run of the same
   scene copied into a new OUT/shear/ is adopted (--only band runs on it);
 - a changed LBM setting reruns perm and everything after it (rev too), nothing before;
@@ -94,6 +95,18 @@ with open(os.path.join(out, "block.csv")) as f:
 if len(block_rows) != 4 or not all(r["converged"] == "1" and 0.8 < float(r["fem_over_block"]) < 1.25 for r in block_rows):
     failures.append(f"block.csv: {block_rows}")
 
+# cross-checks: OpenVDB gives the seed fill's image voxel for voxel; the others run or say why not
+xc = json.load(open(os.path.join(out, "crosschecks.json")))
+for code in ("openvdb", "cgal", "openfoam"):
+    if code not in xc:
+        failures.append(f"crosschecks.json has no {code} entry")
+if isinstance(xc.get("openvdb"), list) and any(r["voxels_differing"] != 0 for r in xc["openvdb"]):
+    failures.append(f"OpenVDB voxelizer differs: {xc['openvdb']}")
+if isinstance(xc.get("cgal"), list) and not all(0.5 < r["crofton_over_cgal"] < 1.1 for r in xc["cgal"]):
+    failures.append(f"CGAL areas: {xc['cgal']}")
+if "cells" in xc.get("openfoam", {}) and not all(r["converged"] and r["k_openfoam"] > 0 for r in xc["openfoam"]["cells"]):
+    failures.append(f"OpenFOAM: {xc['openfoam']}")
+
 # unchanged rerun: nothing runs, no job file rewritten
 before = job_files(out)
 res = run("reproduce", scene, "-o", out)
@@ -104,7 +117,7 @@ if res.returncode != 0 or set(stages(res).values()) != {"skipped"} or job_files(
 changed = os.path.join(work, "changed")
 shutil.copytree(out, changed)
 res = run("reproduce", scene, "-o", changed, "--set", "campaign.tolerance=2e-5")
-expected = {"shear": "skipped", "band": "skipped", "voxelize": "skipped", "morph": "skipped", "perm": "run", "upscale": "run", "kc": "run", "rev": "run", "block": "run", "results": "run"}
+expected = {"shear": "skipped", "band": "skipped", "voxelize": "skipped", "morph": "skipped", "perm": "run", "upscale": "run", "kc": "run", "rev": "run", "block": "run", "crosschecks": "run", "results": "run"}
 if res.returncode != 0 or stages(res) != expected:
     failures.append(f"changed perm tolerance: {stages(res) if res.returncode == 0 else res.stderr}")
 
