@@ -1,11 +1,14 @@
 include(GoogleTest)
 
 # GoogleTest suites, one folder per module; labels: unit, crosscheck (external codes), slow.
+# ctest -j runs two tests at once on two cores: OpenMP threads that spin while they wait then
+# starve each other (a 110 s run took over 600 s in CI), so waiting threads sleep.
+set(SHEARPERM_TEST_OMP "OMP_WAIT_POLICY=PASSIVE")
 function(shearperm_gtest name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main)
-  gtest_discover_tests(${name} PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(${name} PROPERTIES LABELS unit ENVIRONMENT ${SHEARPERM_TEST_OMP} DISCOVERY_TIMEOUT 60)
 endfunction()
 
 shearperm_gtest(test_voxel LIBS shearperm_voxel
@@ -15,8 +18,8 @@ target_compile_definitions(test_voxel PRIVATE SHEARPERM_TEST_TMP="${CMAKE_BINARY
 add_executable(test_lbm lbm/test_channel_flows.cpp lbm/test_checkpoint.cpp lbm/test_permeability.cpp lbm/test_boundary_comparison.cpp
   lbm/test_sphere_array.cpp)
 target_link_libraries(test_lbm PRIVATE shearperm_lbm shearperm_voxel GTest::gtest_main)
-gtest_discover_tests(test_lbm TEST_FILTER -*Slow* PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
-gtest_discover_tests(test_lbm TEST_FILTER *Slow* TEST_SUFFIX .slow PROPERTIES LABELS slow TIMEOUT 3600 DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(test_lbm TEST_FILTER -*Slow* PROPERTIES LABELS unit ENVIRONMENT ${SHEARPERM_TEST_OMP} DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(test_lbm TEST_FILTER *Slow* TEST_SUFFIX .slow PROPERTIES LABELS slow TIMEOUT 3600 ENVIRONMENT ${SHEARPERM_TEST_OMP} DISCOVERY_TIMEOUT 60)
 
 shearperm_gtest(test_dem LIBS shearperm_dem
   SOURCES dem/test_chung_ooi.cpp dem/test_conservation.cpp dem/test_reference_cluster.cpp dem/test_rigid_body.cpp dem/test_compaction.cpp dem/test_simple_shear.cpp)
@@ -34,7 +37,8 @@ shearperm_gtest(test_pipeline SOURCES pipeline/test_pipeline.cpp LIBS shearperm_
 function(shearperm_script_test name script label timeout)
   # scripts are named relative to tests/, wherever the call is
   add_test(NAME ${name} COMMAND ${SHEARPERM_PYTHON} ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/${script} $<TARGET_FILE:shearperm>)
-  set_tests_properties(${name} PROPERTIES LABELS ${label} TIMEOUT ${timeout})
+  # one thread each: the scripts run the binary as a user would, two of them at once under ctest -j
+  set_tests_properties(${name} PROPERTIES LABELS ${label} TIMEOUT ${timeout} ENVIRONMENT "OMP_NUM_THREADS=1;${SHEARPERM_TEST_OMP}")
 endfunction()
 
 # command line: bad input gets one line, a non-zero exit and no output file
