@@ -29,15 +29,26 @@ namespace {
 
 namespace fs = std::filesystem;
 
+/// Progress on stderr: rewritten in place on a terminal; otherwise (a log file, a batch job) one
+/// line every 30 s, so that long runs in the background still show where they are.
 struct Progress {
   bool on = false;
+  bool tty = false;
+  mutable std::chrono::steady_clock::time_point last{};
   void operator()(const std::string& line) const {
     if (!on) return;
-    std::fprintf(stderr, "\r%s   ", line.c_str());
+    if (tty) {
+      std::fprintf(stderr, "\r%s   ", line.c_str());
+    } else {
+      const auto now = std::chrono::steady_clock::now();
+      if (last != std::chrono::steady_clock::time_point{} && now - last < std::chrono::seconds(30)) return;
+      last = now;
+      std::fprintf(stderr, "%s\n", line.c_str());
+    }
     std::fflush(stderr);
   }
   void done() const {
-    if (on) std::fputc('\n', stderr);
+    if (on && tty) std::fputc('\n', stderr);
   }
 };
 
@@ -209,7 +220,7 @@ nlohmann::json run_shear(const ShearOptions& opt, bool quiet) {
   std::error_code ec;
   fs::create_directories(run, ec);
   if (ec) throw InputError(run.string(), 0, "cannot create the run directory: " + ec.message(), "choose a writable -o");
-  const Progress progress{!quiet && ::isatty(STDERR_FILENO) == 1};
+  const Progress progress{!quiet, ::isatty(STDERR_FILENO) == 1};
   const std::uint64_t print = run_fingerprint(opt.scene, opt.overrides, omp_get_max_threads());
   const fs::path checkpoint = run / "checkpoint.bin", history_path = run / "history.csv";
   const bool resuming = opt.resume && fs::exists(checkpoint);
