@@ -27,11 +27,10 @@ import numpy as np
 # ----------------------------------------------------------------------------------------------
 # files
 
-def read_particles_csv(path):
-    """Returns {'lo': [3], 'hi': [3], 'periodic': 'xyz'|..., 'spheres': (N, 4) array x, y, z, r}."""
-    lo = hi = None
-    periodic = ""
-    rows = []
+def read_csv_lines(path):
+    """The project's CSV files: ({key: value} of the leading '# key: value' lines, [the other
+    non-empty lines])."""
+    meta, lines = {}, []
     with open(path) as f:
         for line in f:
             line = line.strip()
@@ -39,19 +38,20 @@ def read_particles_csv(path):
                 continue
             if line.startswith("#"):
                 key, _, value = line[1:].partition(":")
-                key = key.strip()
-                if key == "box":
-                    v = [float(t) for t in value.split(",")]
-                    lo, hi = v[:3], v[3:6]
-                elif key == "periodic":
-                    periodic = value.strip()
-                continue
-            if line[0].isalpha():  # the header x,y,z,r
-                continue
-            rows.append([float(t) for t in line.split(",")[:4]])
-    if lo is None:
+                meta[key.strip()] = value.strip()
+            else:
+                lines.append(line)
+    return meta, lines
+
+
+def read_particles_csv(path):
+    """Returns {'lo': [3], 'hi': [3], 'periodic': 'xyz'|..., 'spheres': (N, 4) array x, y, z, r}."""
+    meta, lines = read_csv_lines(path)
+    if "box" not in meta:
         raise SystemExit(f"{path}: no '# box:' line")
-    return {"lo": lo, "hi": hi, "periodic": periodic, "spheres": np.array(rows, dtype=float).reshape(-1, 4)}
+    v = [float(t) for t in meta["box"].split(",")]
+    rows = [[float(t) for t in line.split(",")[:4]] for line in lines if not line[0].isalpha()]  # not the header x,y,z,r
+    return {"lo": v[:3], "hi": v[3:6], "periodic": meta.get("periodic", ""), "spheres": np.array(rows, dtype=float).reshape(-1, 4)}
 
 
 def read_scene_json(run_dir):
@@ -202,19 +202,9 @@ HISTORY_COLUMNS = ("step,time,strain,height,volumetric_strain,sigma_xx,sigma_yy,
 
 def read_history(path):
     """history.csv as {column: np.array}, the '# key: value' lines in ['meta']."""
-    meta, header, rows = {}, None, []
-    with open(path) as f:
-        for line in f:
-            line = line.strip()
-            if not line:
-                continue
-            if line.startswith("#"):
-                k, _, v = line[1:].partition(":")
-                meta[k.strip()] = v.strip()
-            elif header is None:
-                header = line.split(",")
-            else:
-                rows.append([float(t) if t.lower() != "nan" else math.nan for t in line.split(",")])
+    meta, lines = read_csv_lines(path)
+    header = lines[0].split(",")
+    rows = [[float(t) if t.lower() != "nan" else math.nan for t in line.split(",")] for line in lines[1:]]
     data = np.array(rows, dtype=float).reshape(-1, len(header))
     out = {h: data[:, k] for k, h in enumerate(header)}
     out["meta"] = meta

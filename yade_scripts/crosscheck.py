@@ -18,6 +18,7 @@ both histories and prints (and writes to OUT.json) side by side, each up to S:
     holds: peak and residual ratio within 5% (relative), porosity within 0.005 at each 1% strain.
 Exit status 0 when the comparison ran (whatever the bounds), 1 when a run failed.
 """
+import argparse
 import json
 import math
 import os
@@ -33,26 +34,13 @@ import common  # noqa: E402
 
 
 def parse(argv):
-    if not argv or argv[0].startswith("-"):
-        raise SystemExit(__doc__)
-    a = {"run": argv[0], "strain": None, "yade_out": None, "out": None, "reuse": False}
-    k = 1
-    while k < len(argv):
-        if argv[k] == "--strain":
-            a["strain"] = float(argv[k + 1])
-            k += 2
-        elif argv[k] == "--yade-out":
-            a["yade_out"] = argv[k + 1]
-            k += 2
-        elif argv[k] == "-o":
-            a["out"] = argv[k + 1]
-            k += 2
-        elif argv[k] == "--reuse":
-            a["reuse"] = True
-            k += 1
-        else:
-            raise SystemExit(f"crosscheck.py: unknown argument {argv[k]}")
-    return a
+    ap = argparse.ArgumentParser(prog="crosscheck.py", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("run")
+    ap.add_argument("--strain", type=float)
+    ap.add_argument("--yade-out", dest="yade_out")
+    ap.add_argument("-o", dest="out")
+    ap.add_argument("--reuse", action="store_true")
+    return vars(ap.parse_args(argv))
 
 
 def upto(h, strain):

@@ -43,6 +43,7 @@ The set-up, mirroring simple_shear.cpp:
 Energy columns: kinetic from utils.kineticEnergy(); the others NaN (not tracked here).
 --timing: the seconds spent in each engine (the Python driver, PyRunner, included) go to summary.json.
 """
+import argparse
 import json
 import math
 import os
@@ -63,26 +64,12 @@ T_START = time.time()
 
 
 def shear_args():
-    a = common.script_args()
-    if not a or a[0].startswith("-"):
-        raise SystemExit("usage: yade -n -x -j1 simple_shear.py RUN/ [--strain S] -o OUTDIR")
-    out = {"run": a[0], "strain": None, "out": None, "timing": False}
-    k = 1
-    while k < len(a):
-        if a[k] == "--strain":
-            out["strain"] = float(a[k + 1])
-            k += 2
-        elif a[k] == "-o":
-            out["out"] = a[k + 1]
-            k += 2
-        elif a[k] == "--timing":
-            out["timing"] = True
-            k += 1
-        else:
-            raise SystemExit(f"simple_shear.py: unknown argument {a[k]}")
-    if not out["out"]:
-        raise SystemExit("simple_shear.py: -o OUTDIR is required")
-    return out
+    ap = argparse.ArgumentParser(prog="simple_shear.py", usage="yade -n -x -j1 simple_shear.py RUN/ [--strain S] -o OUTDIR [--timing]")
+    ap.add_argument("run")
+    ap.add_argument("--strain", type=float)
+    ap.add_argument("-o", dest="out", required=True)
+    ap.add_argument("--timing", action="store_true")
+    return vars(ap.parse_args(common.script_args()))
 
 
 CFG = shear_args()

@@ -240,6 +240,19 @@ Snapshot read_snapshot(const fs::path& run, double strain) {
 
 fs::path image_path(const Context& c, const Cell& cell, double strain) { return c.request.out / "images" / (cell_key(cell, strain) + ".mhd"); }
 
+/// The image of `box` from a snapshot: seed fill, periodic in x and z as the shear assembly is.
+voxel::VoxelizeSpec snapshot_spec(const voxel::Box& box, const Snapshot& snap, double dx) {
+  voxel::VoxelizeSpec spec;
+  spec.box = box, spec.dx = dx, spec.periodic = {true, false, true}, spec.cell = snap.box;
+  return spec;
+}
+
+voxel::Box cell_box(const Cell& cell) {
+  voxel::Box b;
+  for (int a = 0; a < 3; ++a) b.lo[a] = cell.centre[a] - 0.5 * cell.size, b.hi[a] = cell.centre[a] + 0.5 * cell.size;
+  return b;
+}
+
 void voxelize_stage(Context& c, const std::vector<Cell>& cells) {
   std::string text = c.fingerprint.at("band") + fmt::format("\nvoxel {:.17g}", c.settings.voxel);
   for (double s : c.settings.strains) text += fmt::format(" {:.6f}", s);
@@ -253,12 +266,7 @@ void voxelize_stage(Context& c, const std::vector<Cell>& cells) {
                          const Cell& cell = cells[i % cells.size()];
                          const double strain = c.settings.strains[i / cells.size()];
                          const Snapshot& snap = snapshots.at(strain);
-                         voxel::VoxelizeSpec spec;
-                         for (int a = 0; a < 3; ++a) spec.box.lo[a] = cell.centre[a] - 0.5 * cell.size, spec.box.hi[a] = cell.centre[a] + 0.5 * cell.size;
-                         spec.dx = c.settings.voxel;
-                         spec.periodic = {true, false, true};  // the shear assembly is periodic in x and z
-                         spec.cell = snap.box;
-                         const voxel::Image image = voxel::voxelize(snap.spheres, spec);
+                         const voxel::Image image = voxel::voxelize(snap.spheres, snapshot_spec(cell_box(cell), snap, c.settings.voxel));
                          voxel::write_metaimage(image_path(c, cell, strain), image);
                          std::size_t solid = 0;
                          for (auto v : image.data) solid += v != voxel::kPore;
@@ -280,18 +288,18 @@ void morph_stage(Context& c, const std::vector<Cell>& cells) {
 
 std::string perm_key(const Cell& cell, double strain, int axis) { return cell_key(cell, strain) + "_" + kAxisName[axis]; }
 
-nlohmann::json permeability_of(const voxel::Image& image, int axis, const CampaignSettings& s) {
+/// The LBM solve of `image` along `axis` with the campaign's settings.
+lbm::PermeabilityResult solve_permeability(const voxel::Image& image, int axis, const CampaignSettings& s) {
   lbm::PermeabilityRequest r;
-  r.n = image.grid.n;
-  r.solid = image.data;
-  r.dx = image.grid.dx;
-  r.axis = axis;
-  r.collision = s.collision == "bgk" ? lbm::Collision::bgk : lbm::Collision::trt;
-  r.tau = s.tau;
+  r.n = image.grid.n, r.solid = image.data, r.dx = image.grid.dx, r.axis = axis;
+  r.collision = s.collision == "bgk" ? lbm::Collision::bgk : lbm::Collision::trt, r.tau = s.tau;
   r.boundary = s.boundary == "periodic" ? lbm::Boundary::periodic : lbm::Boundary::pressure;
-  r.tolerance = s.tolerance;
-  r.max_steps = s.max_steps;
-  const lbm::PermeabilityResult p = lbm::compute_permeability(r);
+  r.tolerance = s.tolerance, r.max_steps = s.max_steps;
+  return lbm::compute_permeability(r);
+}
+
+nlohmann::json permeability_of(const voxel::Image& image, int axis, const CampaignSettings& s) {
+  const lbm::PermeabilityResult p = solve_permeability(image, axis, s);
   return {{"k", p.k}, {"k_darcy", p.k / lbm::kDarcy}, {"k_dissipation", p.k_dissipation}, {"percolating", p.percolating}, {"converged", p.converged},
           {"flux_mismatch", p.flux_mismatch}, {"max_mach", p.max_mach}, {"reynolds", p.reynolds}, {"steps", p.steps}, {"wall_s", p.wall_s}};
 }
@@ -433,12 +441,7 @@ void rev_stage(Context& c, const std::vector<Cell>& cells) {
     const JobCounts counts = cached_jobs(c, "rev", n, [&](std::size_t i) { return perm_key(cell_of(i), strain_of(i), axis); }, [&](std::size_t i) {
       // the solve of the perm stage again, keeping its dissipation field
       const voxel::Image image = voxel::read_metaimage(image_path(c, cell_of(i), strain_of(i)));
-      lbm::PermeabilityRequest r;
-      r.n = image.grid.n, r.solid = image.data, r.dx = image.grid.dx, r.axis = axis;
-      r.collision = s.collision == "bgk" ? lbm::Collision::bgk : lbm::Collision::trt, r.tau = s.tau;
-      r.boundary = s.boundary == "periodic" ? lbm::Boundary::periodic : lbm::Boundary::pressure;
-      r.tolerance = s.tolerance, r.max_steps = s.max_steps;
-      const lbm::PermeabilityResult p = lbm::compute_permeability(r);
+      const lbm::PermeabilityResult p = solve_permeability(image, axis, s);
       nlohmann::json curve = nlohmann::json::array();
       if (p.percolating)
         for (const RevPoint& q : rev_curve(p, s.rev_points))
@@ -482,9 +485,7 @@ void block_stage(Context& c, const std::vector<Cell>& cells) {
     const JobCounts counts = cached_jobs(c, "block", n, key, [&](std::size_t i) {
       // a direct LBM solve of the whole 3 x 3 x 1 block (beyond the paper): the ground truth of its upscaling
       const Snapshot& snap = snapshots.at(strain_of(i));
-      voxel::VoxelizeSpec spec;
-      spec.box = block_box(cells), spec.dx = s.voxel, spec.periodic = {true, false, true}, spec.cell = snap.box;
-      const voxel::Image image = voxel::voxelize(snap.spheres, spec);
+      const voxel::Image image = voxel::voxelize(snap.spheres, snapshot_spec(block_box(cells), snap, s.voxel));
       return permeability_of(image, axis_of(i), s);
     });
     std::string csv = "strain,axis,k_block,k_fem,k_arithmetic,k_geometric,k_harmonic,fem_over_block,closest_to_block,converged,steps\n";
@@ -492,9 +493,8 @@ void block_stage(Context& c, const std::vector<Cell>& cells) {
       const nlohmann::json b = job_result(c, "block", key(i));
       const upscale::DarcyResult r = band_block_fem(c, cells, strain_of(i), axis_of(i));
       const double kb = b.at("k").get<double>();
-      upscale::CellAverages against_block = r.averages;
       csv += fmt::format("{:.3f},{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.6g},{},{},{}\n", strain_of(i), kAxisName[axis_of(i)], kb, r.k_eff, r.averages.arithmetic,
-                         r.averages.geometric, r.averages.harmonic, kb > 0 ? r.k_eff / kb : 0.0, closest_average(kb, against_block),
+                         r.averages.geometric, r.averages.harmonic, kb > 0 ? r.k_eff / kb : 0.0, closest_average(kb, r.averages),
                          b.at("converged").get<bool>() ? 1 : 0, b.at("steps").get<long>());
     }
     write_file_atomic(c.request.out / "block.csv", [&](std::ostream& os) { os << csv; });
@@ -504,12 +504,6 @@ void block_stage(Context& c, const std::vector<Cell>& cells) {
 
 bool wants(const CampaignSettings& s, const std::string& code) { return std::find(s.crosschecks.begin(), s.crosschecks.end(), code) != s.crosschecks.end(); }
 
-voxel::VoxelizeSpec cell_spec(const Cell& cell, const Snapshot& snap, double dx) {
-  voxel::VoxelizeSpec spec;
-  for (int a = 0; a < 3; ++a) spec.box.lo[a] = cell.centre[a] - 0.5 * cell.size, spec.box.hi[a] = cell.centre[a] + 0.5 * cell.size;
-  spec.dx = dx, spec.periodic = {true, false, true}, spec.cell = snap.box;
-  return spec;
-}
 
 /// External codes on a subset of the cells (docs/formats.md): OpenVDB's voxelizer on the first band
 /// cell at every strain (voxels that differ from the seed fill), CGAL's surface area of the middle
@@ -532,7 +526,7 @@ void crosschecks_stage(Context& c, const std::vector<Cell>& cells) {
         nlohmann::json rows = nlohmann::json::array();
         for (double strain : s.strains) {
           const Snapshot snap = read_snapshot(c.run, strain);
-          voxel::VoxelizeSpec spec = cell_spec(cells.front(), snap, s.voxel);
+          voxel::VoxelizeSpec spec = snapshot_spec(cell_box(cells.front()), snap, s.voxel);
           spec.method = voxel::VoxelMethod::openvdb;
           const voxel::Image ours = voxel::read_metaimage(image_path(c, cells.front(), strain));
           rows.push_back({{"cell", cells.front().id}, {"strain", strain}, {"voxels", ours.data.size()},
@@ -548,7 +542,7 @@ void crosschecks_stage(Context& c, const std::vector<Cell>& cells) {
         const Snapshot snap = read_snapshot(c.run, last);
         nlohmann::json rows = nlohmann::json::array();
         for (const Cell& cell : pair) {
-          const voxel::VoxelizeSpec spec = cell_spec(cell, snap, s.voxel);
+          const voxel::VoxelizeSpec spec = snapshot_spec(cell_box(cell), snap, s.voxel);
           const voxel::Box clip = voxel::voxel_centre_hull(spec.box, s.voxel);  // where the Crofton estimate measures
           const std::vector<voxel::Sphere> visible = voxel::spheres_meeting_box(snap.spheres, clip, spec.periodic, *spec.cell);
           const voxel::SurfaceEstimate ref = voxel::union_surface_area_cgal(visible, clip, 2);

@@ -8,20 +8,15 @@ Run by ctest with the shearperm binary as argument (label crosscheck); exits 77 
 yade is not on PATH."""
 import json
 import os
-import re
 import shutil
 import subprocess
 import sys
-import tempfile
 import time
 
-binary = sys.argv[1]
-if shutil.which("yade") is None:
-    print("yade is not on PATH (scripts/install-deps.sh installs it): skipped")
-    sys.exit(77)
-here = os.path.dirname(os.path.abspath(__file__))
-root = os.path.normpath(os.path.join(here, "..", ".."))
-work = tempfile.mkdtemp(prefix="shearperm-yade-compaction-")
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from yade_test_setup import setup  # noqa: E402
+
+binary, here, root, work = setup("compaction")
 run = os.path.join(work, "run")
 
 t0 = time.time()

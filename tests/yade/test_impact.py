@@ -17,16 +17,12 @@ import os
 import shutil
 import subprocess
 import sys
-import tempfile
 
-binary = sys.argv[1]
-if shutil.which("yade") is None:
-    print("yade is not on PATH (scripts/install-deps.sh installs it): skipped")
-    sys.exit(77)
-here = os.path.dirname(os.path.abspath(__file__))
-root = os.path.normpath(os.path.join(here, "..", ".."))
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from yade_test_setup import setup  # noqa: E402
+
+binary, here, root, work = setup("impact")
 impact = os.path.join(root, "yade_scripts", "impact.py")
-work = tempfile.mkdtemp(prefix="shearperm-yade-impact-")
 failures = []
 
 

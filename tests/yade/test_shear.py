@@ -13,16 +13,12 @@ import os
 import shutil
 import subprocess
 import sys
-import tempfile
 import time
 
-binary = sys.argv[1]
-if shutil.which("yade") is None:
-    print("yade is not on PATH (scripts/install-deps.sh installs it): skipped")
-    sys.exit(77)
-here = os.path.dirname(os.path.abspath(__file__))
-root = os.path.normpath(os.path.join(here, "..", ".."))
-work = tempfile.mkdtemp(prefix="shearperm-yade-shear-")
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from yade_test_setup import setup  # noqa: E402
+
+binary, here, root, work = setup("shear")
 run = os.path.join(work, "run")
 sets = ['run.tangential="mindlin"', "shear.strain=0.06",
         "compaction.gas_rate=400", "compaction.inertial_number=4e-3", "compaction.max_kinetic_to_elastic=1e-4"]
