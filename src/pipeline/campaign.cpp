@@ -17,6 +17,7 @@
 #include "core/parse.hpp"
 #include "lbm/permeability.hpp"
 #include "openfoam_case/foam_permeability.hpp"
+#include "pipeline/campaign_progress.hpp"
 #include "pipeline/campaign_settings.hpp"
 #include "pipeline/headline.hpp"
 #include "pipeline/job_queue.hpp"
@@ -51,34 +52,6 @@ std::string cell_key(const Cell& c, double strain) { return fmt::format("c{:02d}
 
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
-/// One progress line per stage on stderr: done / total and an ETA from the mean job time so far.
-class Progress {
-public:
-  explicit Progress(bool on) : on_(on), tty_(::isatty(STDERR_FILENO) == 1) {}
-  void start(const std::string& stage, std::size_t total) {
-    stage_ = stage, total_ = total, start_ = Clock::now(), last_decile_ = -1;
-    if (on_ && total > 0) std::fprintf(stderr, "reproduce: %s, %zu jobs\n", stage.c_str(), total);
-  }
-  void operator()(std::size_t done, std::size_t total) {
-    if (!on_) return;
-    const double elapsed = seconds_since(start_);
-    const double eta = done > 0 ? elapsed * static_cast<double>(total - done) / static_cast<double>(done) : 0.0;
-    const int decile = static_cast<int>(10 * done / std::max<std::size_t>(1, total));
-    if (!tty_ && decile == last_decile_ && done != total) return;
-    last_decile_ = decile;
-    std::fprintf(stderr, "%sreproduce: %s %zu/%zu (%.0f%%), %.0f s, ETA %.0f s%s", tty_ ? "\r" : "", stage_.c_str(), done, total,
-                 100.0 * static_cast<double>(done) / static_cast<double>(total), elapsed, eta, tty_ && done != total ? "   " : "\n");
-    std::fflush(stderr);
-  }
-
-private:
-  bool on_, tty_;
-  std::string stage_;
-  std::size_t total_ = 0;
-  Clock::time_point start_;
-  int last_decile_ = -1;
-};
-
 struct Context {
   const CampaignRequest& request;
   CampaignSettings settings;
@@ -86,8 +59,11 @@ struct Context {
   fs::path run;
   std::map<std::string, std::string> fingerprint;
   std::size_t from_index = static_cast<std::size_t>(-1);
-  Progress progress;
+  CampaignProgress progress;
   nlohmann::json stage_report = nlohmann::json::object();
+  struct WorkModel {
+    double voxelize = 0, morph = 0, lbm_cell = 0, block = 0, upscale = 0, crosschecks = 0;
+  } work;  // the progress plan's estimate of one job of each kind (plan_progress)
 };
 
 std::size_t stage_index(const std::string& name) {
@@ -121,6 +97,7 @@ void stage(Context& c, const std::string& name, const std::string& fingerprint, 
   if (current && !forced) {
     c.ledger.record(name, fingerprint, false, 0.0);
     c.stage_report[name] = "skipped";
+    c.progress.end_stage(name, false);
     return;
   }
   c.ledger.invalidate(name);
@@ -130,11 +107,13 @@ void stage(Context& c, const std::string& name, const std::string& fingerprint, 
   const JobCounts n = body();
   c.ledger.record(name, fingerprint, true, seconds_since(start), n.run, n.reused);
   c.stage_report[name] = "run";
+  c.progress.end_stage(name, true);
 }
 
-/// Runs `count` jobs through the ledger's cache: job(i) computes, key(i) names its result file.
+/// Runs `count` jobs through the ledger's cache: job(i) computes, key(i) names its result file;
+/// each is `work` of the progress plan.
 template <class Key, class Job>
-JobCounts cached_jobs(Context& c, const std::string& stage_name, std::size_t count, Key&& key, Job&& job) {
+JobCounts cached_jobs(Context& c, const std::string& stage_name, std::size_t count, double work, Key&& key, Job&& job) {
   const std::string& fp = c.fingerprint.at(stage_name);
   std::vector<std::size_t> todo;
   JobCounts n;
@@ -144,8 +123,10 @@ JobCounts cached_jobs(Context& c, const std::string& stage_name, std::size_t cou
     else
       todo.push_back(i);
   }
-  c.progress.start(stage_name, todo.size());
-  run_jobs(todo.size(), c.settings.jobs, [&](std::size_t t) { c.ledger.store_job(stage_name, key(todo[t]), fp, job(todo[t])); }, std::ref(c.progress));
+  c.progress.begin_stage(stage_name, todo.size());
+  c.progress.reused(work * static_cast<double>(n.reused));
+  run_jobs(todo.size(), c.settings.jobs, [&](std::size_t t) { c.ledger.store_job(stage_name, key(todo[t]), fp, job(todo[t])); },
+           [&](std::size_t, std::size_t) { c.progress.job_done(work); });
   n.run = static_cast<long>(todo.size());
   return n;
 }
@@ -261,7 +242,7 @@ void voxelize_stage(Context& c, const std::vector<Cell>& cells) {
     std::map<double, Snapshot> snapshots;  // read once per strain, before the jobs (read-only inside them)
     for (double s : c.settings.strains) snapshots.emplace(s, read_snapshot(c.run, s));
     fs::create_directories(c.request.out / "images");
-    return cached_jobs(c, "voxelize", n, [&](std::size_t i) { return cell_key(cells[i % cells.size()], c.settings.strains[i / cells.size()]); },
+    return cached_jobs(c, "voxelize", n, c.work.voxelize, [&](std::size_t i) { return cell_key(cells[i % cells.size()], c.settings.strains[i / cells.size()]); },
                        [&](std::size_t i) {
                          const Cell& cell = cells[i % cells.size()];
                          const double strain = c.settings.strains[i / cells.size()];
@@ -278,7 +259,7 @@ void voxelize_stage(Context& c, const std::vector<Cell>& cells) {
 void morph_stage(Context& c, const std::vector<Cell>& cells) {
   const std::size_t n = cells.size() * c.settings.strains.size();
   stage(c, "morph", fingerprint_of(c.fingerprint.at("voxelize") + "\nmorph v1"), {}, [&] {
-    return cached_jobs(c, "morph", n, [&](std::size_t i) { return cell_key(cells[i % cells.size()], c.settings.strains[i / cells.size()]); },
+    return cached_jobs(c, "morph", n, c.work.morph, [&](std::size_t i) { return cell_key(cells[i % cells.size()], c.settings.strains[i / cells.size()]); },
                        [&](std::size_t i) {
                          const voxel::Image image = voxel::read_metaimage(image_path(c, cells[i % cells.size()], c.settings.strains[i / cells.size()]));
                          return voxel::to_json(voxel::measure_pore_space(image));
@@ -316,7 +297,7 @@ void perm_stage(Context& c, const std::vector<Cell>& cells) {
     const auto strain_of = [&](std::size_t i) { return s.strains[(i % per_axis) / cells.size()]; };
     const auto axis_of = [&](std::size_t i) { return s.axes[i / per_axis]; };
     const JobCounts counts = cached_jobs(
-        c, "perm", n, [&](std::size_t i) { return perm_key(cell_of(i), strain_of(i), axis_of(i)); },
+        c, "perm", n, c.work.lbm_cell, [&](std::size_t i) { return perm_key(cell_of(i), strain_of(i), axis_of(i)); },
         [&](std::size_t i) { return permeability_of(voxel::read_metaimage(image_path(c, cell_of(i), strain_of(i))), axis_of(i), s); });
     // OUT/cells.csv: one row per cell, strain and axis with every measure
     std::string csv =
@@ -438,7 +419,7 @@ void rev_stage(Context& c, const std::vector<Cell>& cells) {
     const int axis = s.axes.front();
     const auto cell_of = [&](std::size_t i) -> const Cell& { return pair[i % pair.size()]; };
     const auto strain_of = [&](std::size_t i) { return s.rev_strains[i / pair.size()]; };
-    const JobCounts counts = cached_jobs(c, "rev", n, [&](std::size_t i) { return perm_key(cell_of(i), strain_of(i), axis); }, [&](std::size_t i) {
+    const JobCounts counts = cached_jobs(c, "rev", n, c.work.lbm_cell, [&](std::size_t i) { return perm_key(cell_of(i), strain_of(i), axis); }, [&](std::size_t i) {
       // the solve of the perm stage again, keeping its dissipation field
       const voxel::Image image = voxel::read_metaimage(image_path(c, cell_of(i), strain_of(i)));
       const lbm::PermeabilityResult p = solve_permeability(image, axis, s);
@@ -482,7 +463,7 @@ void block_stage(Context& c, const std::vector<Cell>& cells) {
     std::map<double, Snapshot> snapshots;
     for (std::size_t i = 0; i < n; ++i)
       if (!c.ledger.job("block", key(i), c.fingerprint.at("block")) && !snapshots.count(strain_of(i))) snapshots.emplace(strain_of(i), read_snapshot(c.run, strain_of(i)));
-    const JobCounts counts = cached_jobs(c, "block", n, key, [&](std::size_t i) {
+    const JobCounts counts = cached_jobs(c, "block", n, c.work.block, key, [&](std::size_t i) {
       // a direct LBM solve of the whole 3 x 3 x 1 block (beyond the paper): the ground truth of its upscaling
       const Snapshot& snap = snapshots.at(strain_of(i));
       const voxel::Image image = voxel::voxelize(snap.spheres, snapshot_spec(block_box(cells), snap, s.voxel));
@@ -605,6 +586,33 @@ void results_stage(Context& c, const std::vector<Cell>& cells) {
   });
 }
 
+/// The progress bar's plan: each stage's work in estimated seconds of one core, from the cells'
+/// voxel count and per-voxel costs measured on the default campaign (docs/cli.md, `reproduce`).
+/// Only the bar and its ETA use it.
+void plan_progress(Context& c, const std::vector<Cell>& cells) {
+  if (cells.empty()) return;
+  const CampaignSettings& s = c.settings;
+  const double edge = cells.front().size / s.voxel, voxels = edge * edge * edge;  // of one cell
+  // seconds per voxel of one cell at one thread (LBM: a whole converged solve)
+  constexpr double kVoxelize = 2e-7, kMorph = 4e-7, kLbm = 5e-5, kBlockLbm = 1.5e-4, kOpenVdb = 1e-6, kOpenFoam = 5e-4, kFem = 0.2;
+  c.work.voxelize = kVoxelize * voxels, c.work.morph = kMorph * voxels, c.work.lbm_cell = kLbm * voxels;
+  c.work.block = kBlockLbm * 9 * voxels + kVoxelize * 9 * voxels;
+  const double n_cells = static_cast<double>(cells.size()), n_strains = static_cast<double>(s.strains.size()), n_axes = static_cast<double>(s.axes.size());
+  const double n_rev = static_cast<double>(rev_cells(cells).size() * s.rev_strains.size());
+  double crosschecks = 0;
+  if (wants(s, "openvdb")) crosschecks += n_strains * (kOpenVdb + kVoxelize) * voxels;
+  if (wants(s, "openfoam")) crosschecks += 2 * kOpenFoam * voxels;
+  c.progress.plan({{"voxelize", n_cells * n_strains * c.work.voxelize},
+                   {"morph", n_cells * n_strains * c.work.morph},
+                   {"perm", n_cells * n_strains * n_axes * c.work.lbm_cell},
+                   {"upscale", n_strains * n_axes * kFem},
+                   {"kc", 0.01},
+                   {"rev", n_rev * c.work.lbm_cell},
+                   {"block", s.block ? n_strains * n_axes * c.work.block : 0.0},
+                   {"crosschecks", crosschecks},
+                   {"results", 0.01}});
+}
+
 }  // namespace
 
 const std::vector<std::string>& campaign_stages() {
@@ -614,7 +622,7 @@ const std::vector<std::string>& campaign_stages() {
 
 nlohmann::json run_campaign(const CampaignRequest& request) {
   Context c{request, load_campaign_settings(request.scene, request.overrides), StageLedger(request.out), request.out / "shear", {}, static_cast<std::size_t>(-1),
-            Progress(!request.quiet), {}};
+            CampaignProgress(!request.quiet), {}, {}};
   if (!request.from.empty()) c.from_index = stage_index(request.from);
   if (!request.only.empty()) stage_index(request.only);
   fs::create_directories(request.out);
@@ -623,6 +631,7 @@ nlohmann::json run_campaign(const CampaignRequest& request) {
   shear_stage(c);
   band_stage(c);
   const std::vector<Cell> cells = fs::exists(request.out / "cells.json") ? read_cells(request.out / "cells.json") : std::vector<Cell>{};
+  plan_progress(c, cells);
   voxelize_stage(c, cells);
   morph_stage(c, cells);
   perm_stage(c, cells);

@@ -36,11 +36,14 @@ TEST(JobQueue, RunsEveryJobExactlyOnceWithAnyWorkerCount) {
 
 TEST(JobQueue, PassesTheFirstFailureOn) {
   std::atomic<int> ran{0};
-  EXPECT_THROW(run_jobs(100, 2, [&](std::size_t i) {
+  const auto fail_at_3 = [&](std::size_t i) {
     ++ran;
     if (i == 3) throw std::runtime_error("job 3 failed");
-  }), std::runtime_error);
-  EXPECT_LT(ran.load(), 100);  // jobs after the failure are not started
+  };
+  EXPECT_THROW(run_jobs(100, 1, fail_at_3), std::runtime_error);
+  EXPECT_EQ(ran.load(), 4);  // one worker takes jobs in order: none after the failure starts
+  ran = 0;
+  EXPECT_THROW(run_jobs(100, 2, fail_at_3), std::runtime_error);  // on two the other may finish a few more
   EXPECT_NO_THROW(run_jobs(0, 2, [](std::size_t) { throw std::runtime_error("never"); }));
 }
 
