@@ -25,6 +25,11 @@ bool StageLedger::up_to_date(const std::string& stage, const std::string& finger
 }
 
 void StageLedger::record(const std::string& stage, const std::string& fingerprint, bool ran, double wall_s, long jobs_run, long jobs_reused) {
+  if (!ran && up_to_date(stage, fingerprint)) {  // skipped: keep the wall time and jobs of the run that made it
+    stages_[stage]["status"] = "skipped";
+    write();
+    return;
+  }
   stages_[stage] = {{"fingerprint", fingerprint}, {"done", true}, {"status", ran ? "run" : "skipped"}, {"wall_s", wall_s}, {"jobs_run", jobs_run}, {"jobs_reused", jobs_reused}};
   write();
 }

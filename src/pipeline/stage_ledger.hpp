@@ -23,7 +23,8 @@ public:
   /// True when `stage` last finished under `fingerprint`.
   bool up_to_date(const std::string& stage, const std::string& fingerprint) const;
   /// Records a stage's outcome (ran or skipped, wall time, jobs run and reused) and rewrites
-  /// stages.json atomically.
+  /// stages.json atomically; skipping a stage already done under `fingerprint` keeps the wall
+  /// time and job counts of the run that made it.
   void record(const std::string& stage, const std::string& fingerprint, bool ran, double wall_s, long jobs_run = 0, long jobs_reused = 0);
   /// Forgets a stage (before it reruns), so that a kill mid-stage never leaves it marked done.
   void invalidate(const std::string& stage);

@@ -65,6 +65,10 @@ TEST(StageLedger, SkipsOnlyWhatFinishedUnderTheSameFingerprint) {
   StageLedger reread(out);  // from stages.json
   EXPECT_TRUE(reread.up_to_date("perm", "a"));
   EXPECT_EQ(reread.stages()["perm"]["jobs_run"], 4);
+  reread.record("perm", "a", false, 0.0);  // skipped on a rerun: the wall time of the run that made it stays
+  EXPECT_EQ(reread.stages()["perm"]["status"], "skipped");
+  EXPECT_EQ(reread.stages()["perm"]["wall_s"], 1.5);
+  EXPECT_EQ(StageLedger(out).stages()["perm"]["jobs_run"], 4);
   reread.invalidate("perm");  // a stage that starts again is not done until it records
   EXPECT_FALSE(StageLedger(out).up_to_date("perm", "a"));
   fs::remove_all(out);
