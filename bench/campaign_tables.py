@@ -74,7 +74,8 @@ def stage_table(outs, labels):
                 cells.append("–")
                 continue
             totals[i] += e.get("wall_s", 0.0)
-            text = f"{e.get('wall_s', 0.0):.0f} ({e.get('jobs_run', 0)})" if e.get("status") == "run" else f"skipped ({e.get('status')})"
+            adopted = e.get("status") == "skipped" and e.get("wall_s", 0.0) == 0.0  # e.g. a shear run copied in
+            text = "adopted" if adopted else f"{e.get('wall_s', 0.0):.0f} ({e.get('jobs_run', 0)})"
             if s in JOB_TIMED:
                 js = job_seconds(o, JOB_TIMED[s])
                 if js:
