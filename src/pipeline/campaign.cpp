@@ -593,9 +593,9 @@ void plan_progress(Context& c, const std::vector<Cell>& cells) {
   if (cells.empty()) return;
   const CampaignSettings& s = c.settings;
   const double edge = cells.front().size / s.voxel, voxels = edge * edge * edge;  // of one cell
-  // seconds per voxel at one thread (LBM: a whole converged solve; the block's ~3x a cell's, its
+  // seconds per voxel at one thread (LBM: a whole converged solve; the block's ~5x a cell's, its
   // flow path being three cells long), measured on scenes/default.toml at 0.1 and 0.05 mm
-  constexpr double kVoxelize = 2e-8, kMorph = 1e-8, kLbm = 6e-5, kBlockLbm = 1.8e-4, kOpenVdb = 1e-7, kOpenFoam = 4e-4, kFem = 0.05;
+  constexpr double kVoxelize = 2e-8, kMorph = 1e-8, kLbm = 6.5e-5, kBlockLbm = 3.2e-4, kOpenVdb = 1e-7, kOpenFoam = 2.5e-4, kFem = 0.05;
   c.work.voxelize = kVoxelize * voxels, c.work.morph = kMorph * voxels, c.work.lbm_cell = kLbm * voxels;
   c.work.block = kBlockLbm * 9 * voxels + kVoxelize * 9 * voxels;
   const double n_cells = static_cast<double>(cells.size()), n_strains = static_cast<double>(s.strains.size()), n_axes = static_cast<double>(s.axes.size());
