@@ -95,8 +95,17 @@ def headline_table(outs, labels):
                + ("" if h.get("within") is None else (" ✓" if next(x for x in r['headline'] if x['name'] == h['name'])["within"] else " ✗"))
                for r in results]
         print(f"| {h.get('what', h['name'])} | {fmt(h.get('paper'))} | {band} | " + " | ".join(row) + " |")
-    for key in ("closest_average_to_fem", "closest_average_to_block"):
-        print(f"| {key.replace('_', ' ')} | – | – | " + " | ".join(fmt(r.get(key)) for r in results) + " |")
+    def closest(c):
+        if not isinstance(c, dict):
+            return "–"
+        n = c.get("counts", {})
+        mark = "" if c.get("within") is None else (" ✓" if c["within"] else " ✗")
+        return f"{c.get('most_often')}{mark} (a {n.get('arithmetic', 0)}, g {n.get('geometric', 0)}, h {n.get('harmonic', 0)})"
+
+    for key, what in (("closest_average_to_fem", "mean closest to the FEM (times chosen over strains and axes)"),
+                      ("closest_average_to_block", "mean closest to the block's direct solve")):
+        paper = results[0].get(key, {}).get("paper") if isinstance(results[0].get(key), dict) else None
+        print(f"| {what} | {fmt(paper)} | – | " + " | ".join(closest(r.get(key)) for r in results) + " |")
 
 
 def band_host_table(outs, labels):

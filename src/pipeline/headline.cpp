@@ -32,6 +32,13 @@ const Tolerance kTable[] = {
     {"kc_k0_darcy", 5231, 5122, 5340, "Kozeny-Carman k0 along y in darcy (the paper's 95% bounds)"},
     {"kc_r2", 0.939, 0.9, 1.0, "R² of the Kozeny-Carman fit along y"},
     {"kc_d_mm", 0.964, 0.9, 1.03, "grain diameter √(180 k0) in mm"},
+    // read off the paper's text on Fig. 12 ("from around -500 to -250"; S/V "11.5 to 12" in the
+    // host, "12.5 to 10" mm^-1 in the band): ±100 and ±1 mm^-1, the precision of "around"
+    {"euler_26_min", -500, -600, -400, "lowest Euler number of any cell and strain (the paper's 'around -500')"},
+    {"euler_26_max", -250, -350, -150, "highest Euler number of any cell and strain (the paper's 'around -250')"},
+    {"surface_to_pore_volume_min", 10e3, 9e3, 11e3, "lowest surface / pore volume in 1/m (the paper's ~10 mm^-1 in the band)"},
+    {"surface_to_pore_volume_max", 12.5e3, 11.5e3, 13.5e3, "highest surface / pore volume in 1/m (the paper's ~12.5 mm^-1)"},
+    {"mean_anisotropy_ky_over_kx", 1.0, 0.8, 1.2, "mean k_y / k_x of the cells at the last strain (the paper: under 20% either way)"},
 };
 
 double mean_of(const std::vector<double>& v) {
