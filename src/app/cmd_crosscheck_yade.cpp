@@ -3,9 +3,6 @@
 // which runs YADE's simple_shear.py on RUN/packing.csv with RUN/scene.json's settings) and passes
 // its JSON and exit status through. The scripts are found in the source tree the binary was built
 // from, or in SHEARPERM_YADE_SCRIPTS.
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <cstdlib>
 #include <filesystem>
 #include <memory>
@@ -27,22 +24,6 @@ struct CrosscheckOptions {
 fs::path scripts_dir() {
   if (const char* env = std::getenv("SHEARPERM_YADE_SCRIPTS")) return env;
   return fs::path(SHEARPERM_SOURCE_DIR) / "yade_scripts";
-}
-
-/// Runs argv[0] with the arguments, waits, returns its exit status (127 if it could not start).
-int run_program(const std::vector<std::string>& args) {
-  std::vector<char*> argv;
-  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  const pid_t pid = fork();
-  if (pid < 0) throw RuntimeError("crosscheck-yade: cannot start " + args[0]);
-  if (pid == 0) {
-    execv(argv[0], argv.data());
-    _exit(127);
-  }
-  int status = 0;
-  waitpid(pid, &status, 0);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 1;
 }
 
 }  // namespace

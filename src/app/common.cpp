@@ -1,5 +1,9 @@
 #include "common.hpp"
 
+#include <fcntl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <iostream>
 
 #include "core/atomic_file.hpp"
@@ -32,6 +36,26 @@ void emit_json(const nlohmann::json& result, const std::string& out_path) {
 
 double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+int run_program(const std::vector<std::string>& args, const std::filesystem::path& stderr_file) {
+  std::vector<char*> argv;
+  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  const pid_t pid = fork();
+  if (pid < 0) throw RuntimeError("cannot start " + args.at(0));
+  if (pid == 0) {
+    if (!stderr_file.empty()) {
+      ::dup2(STDERR_FILENO, STDOUT_FILENO);  // its progress goes to our stderr, never into our JSON on stdout
+      const int fd = ::open(stderr_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      if (fd >= 0) ::dup2(fd, STDERR_FILENO), ::close(fd);
+    }
+    execv(argv[0], argv.data());
+    _exit(127);
+  }
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 1;
 }
 
 }  // namespace shearperm::app

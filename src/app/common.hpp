@@ -44,6 +44,20 @@ Subcommand add_crosscheck_yade(CLI::App& root, const GlobalOptions& global);
 Subcommand add_upscale(CLI::App& root, const GlobalOptions& global);
 Subcommand add_fit_kc(CLI::App& root, const GlobalOptions& global);
 Subcommand add_reproduce(CLI::App& root, const GlobalOptions& global);
+Subcommand add_report(CLI::App& root, const GlobalOptions& global);
+
+/// Runs args[0] (an absolute path) with the arguments, waits, returns its exit status (127 if it
+/// could not start). When `stderr_file` is given its stderr goes there and its stdout to our
+/// stderr (so that nothing but our JSON reaches stdout). Throws RuntimeError when
+/// it cannot fork.
+int run_program(const std::vector<std::string>& args, const std::filesystem::path& stderr_file = {});
+
+/// `shearperm report OUT/` (cmd_report.cpp): report/generate.py on a campaign directory. Throws
+/// InputError when the generator refuses OUT/ (it has named the stage to run on stderr) and
+/// RuntimeError for any other failure.
+void make_report(const std::filesystem::path& out, bool quiet);
+/// A fingerprint of the report generator's source, so that a changed generator remakes the report.
+std::string report_generator_fingerprint();
 
 /// `shearperm shear` (cmd_shear.cpp): the simple shear run into `output`; returns summary.json's
 /// object (compaction.json's with compaction_only). Throws InputError for bad scenes.

@@ -611,13 +611,22 @@ void plan_progress(Context& c, const std::vector<Cell>& cells) {
                    {"rev", n_rev * c.work.lbm_cell},
                    {"block", s.block ? n_strains * n_axes * c.work.block : 0.0},
                    {"crosschecks", crosschecks},
-                   {"results", 0.01}});
+                   {"results", 0.01},
+                   {"report", c.request.run_report ? 15.0 : 0.0}});
+}
+
+void report_stage(Context& c) {
+  if (!c.request.run_report) return;
+  stage(c, "report", fingerprint_of(c.fingerprint.at("results") + "\nreport " + c.request.report_fingerprint), {c.request.out / "report" / "index.html"}, [&] {
+    c.request.run_report(c.request.out);
+    return JobCounts{1, 0};
+  });
 }
 
 }  // namespace
 
 const std::vector<std::string>& campaign_stages() {
-  static const std::vector<std::string> s = {"shear", "band", "voxelize", "morph", "perm", "upscale", "kc", "rev", "block", "crosschecks", "results"};
+  static const std::vector<std::string> s = {"shear", "band", "voxelize", "morph", "perm", "upscale", "kc", "rev", "block", "crosschecks", "results", "report"};
   return s;
 }
 
@@ -627,6 +636,8 @@ nlohmann::json run_campaign(const CampaignRequest& request) {
   if (!request.from.empty()) c.from_index = stage_index(request.from);
   if (!request.only.empty()) stage_index(request.only);
   fs::create_directories(request.out);
+  if (!request.provenance.is_null())
+    write_file_atomic(request.out / "provenance.json", [&](std::ostream& os) { os << request.provenance.dump(1) << "\n"; });
   const auto start = Clock::now();
   // the campaign's phases, in order; each reads what the earlier ones wrote
   shear_stage(c);
@@ -642,6 +653,7 @@ nlohmann::json run_campaign(const CampaignRequest& request) {
   block_stage(c, cells);
   crosschecks_stage(c, cells);
   results_stage(c, cells);
+  report_stage(c);
   nlohmann::json out = fs::exists(request.out / "results.json") ? read_json(request.out / "results.json") : nlohmann::json::object();
   out["stages"] = c.stage_report;
   out["wall_s"] = seconds_since(start);

@@ -1,6 +1,6 @@
 #pragma once
 // `shearperm reproduce`: the paper's campaign on a shear run, as cached stages (stage_ledger.hpp):
-//   shear → band → voxelize → morph → perm → upscale → kc → rev → block → crosschecks → results
+//   shear → band → voxelize → morph → perm → upscale → kc → rev → block → crosschecks → results → report
 // shear: the simple shear test (run by the caller: the app owns it); band: the 12 unit cells of
 // RUN/band.json (the paper's Table 1); voxelize: each cell at each campaign strain, seed fill at
 // the campaign voxel; morph: porosity, percolating porosity, Euler 6/26, surface / pore volume;
@@ -9,7 +9,7 @@
 // of growing sub-cubes of a band and a host cell (Fig. 11); block: a direct LBM solve of the whole
 // band block against its FEM upscaling and the means; crosschecks: OpenVDB, CGAL and OpenFOAM on a
 // subset of the cells; results: the headline numbers
-// beside the paper's, each with its tolerance.
+// beside the paper's, each with its tolerance; report: OUT/report/index.html (run by the caller).
 #include <filesystem>
 #include <functional>
 #include <string>
@@ -31,6 +31,10 @@ struct CampaignRequest {
   /// Runs the shear test of `scene` with `overrides` into `run_dir`, continuing from its checkpoint
   /// when `resume` (it writes summary.json, band.json and the snapshots last).
   std::function<void(const std::filesystem::path& run_dir, bool resume)> run_shear;
+  /// Makes OUT/report/ from OUT/'s files (the app runs report/generate.py); none: no report stage.
+  std::function<void(const std::filesystem::path& out)> run_report;
+  std::string report_fingerprint;  // of the report generator: a changed one remakes the report
+  nlohmann::json provenance;       // written to OUT/provenance.json once the request is valid (null: not)
 };
 
 /// Runs the campaign; returns results.json's object. Throws InputError for an unknown stage, bad

@@ -15,6 +15,7 @@
   a stage whose inputs are missing) gets exit code 2 and one line."""
 import csv
 import json
+import re
 import math
 import os
 import shutil
@@ -107,6 +108,28 @@ if isinstance(xc.get("cgal"), list) and not all(0.5 < r["crofton_over_cgal"] < 1
 if "cells" in xc.get("openfoam", {}) and not all(r["converged"] and r["k_openfoam"] > 0 for r in xc["openfoam"]["cells"]):
     failures.append(f"OpenFOAM: {xc['openfoam']}")
 
+# the report: index.html and every figure it links; provenance.json beside it
+index = os.path.join(out, "report", "index.html")
+if not os.path.exists(index):
+    failures.append("no report/index.html")
+else:
+    page = open(index).read()
+    images = re.findall(r'<img[^>]+src="([^"]+)"', page)
+    missing = [i for i in images if not os.path.exists(os.path.join(out, "report", i))]
+    if len(images) < 8 or missing:
+        failures.append(f"report: {len(images)} images linked, missing {missing}")
+prov = json.load(open(os.path.join(out, "provenance.json")))
+if not prov.get("commit") or "libraries" not in prov:
+    failures.append(f"provenance.json: {prov}")
+# the generator refuses a campaign with a missing input, naming the stage to run
+no_kc = os.path.join(work, "no_kc")
+shutil.copytree(out, no_kc, ignore=shutil.ignore_patterns("images", "jobs", "foam", "report"))
+os.remove(os.path.join(no_kc, "kc.json"))
+res = run("report", no_kc)
+failures.extend(one_line_failure("report without kc.json", res, "--from kc") if res.returncode == 2 else [f"report without kc.json: exit {res.returncode}"])
+if os.path.exists(os.path.join(no_kc, "report")):
+    failures.append("report without kc.json left a report folder")
+
 # unchanged rerun: nothing runs, no job file rewritten
 before = job_files(out)
 res = run("reproduce", scene, "-o", out)
@@ -117,7 +140,8 @@ if res.returncode != 0 or set(stages(res).values()) != {"skipped"} or job_files(
 changed = os.path.join(work, "changed")
 shutil.copytree(out, changed)
 res = run("reproduce", scene, "-o", changed, "--set", "campaign.tolerance=2e-5")
-expected = {"shear": "skipped", "band": "skipped", "voxelize": "skipped", "morph": "skipped", "perm": "run", "upscale": "run", "kc": "run", "rev": "run", "block": "run", "crosschecks": "run", "results": "run"}
+expected = {"shear": "skipped", "band": "skipped", "voxelize": "skipped", "morph": "skipped", "perm": "run", "upscale": "run", "kc": "run", "rev": "run", "block": "run", "crosschecks": "run", "results": "run",
+            "report": "run"}
 if res.returncode != 0 or stages(res) != expected:
     failures.append(f"changed perm tolerance: {stages(res) if res.returncode == 0 else res.stderr}")
 

@@ -1,0 +1,66 @@
+// shearperm report OUT/
+// The method-validation report of a finished campaign: runs report/generate.py (Debian's python3
+// with python3-matplotlib), which reads only OUT/'s files and writes OUT/report/index.html with its
+// figures. The generator is found in the source tree the binary was built from, or at
+// SHEARPERM_REPORT_SCRIPT.
+#include <unistd.h>
+
+#include <cstdlib>
+#include <iostream>
+#include <fstream>
+#include <iterator>
+
+#include "common.hpp"
+#include "core/error.hpp"
+#include "core/hash.hpp"
+
+namespace shearperm::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path report_script() {
+  if (const char* env = std::getenv("SHEARPERM_REPORT_SCRIPT")) return env;
+  return fs::path(SHEARPERM_SOURCE_DIR) / "report" / "generate.py";
+}
+
+}  // namespace
+
+std::string report_generator_fingerprint() {
+  std::ifstream in(report_script(), std::ios::binary);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return std::to_string(fnv1a(text.data(), text.size()));
+}
+
+void make_report(const fs::path& out, bool quiet) {
+  const fs::path script = report_script();
+  if (!fs::exists(script)) throw RuntimeError(script.string() + ": not found; set SHEARPERM_REPORT_SCRIPT to report/generate.py");
+  std::vector<std::string> args{"/usr/bin/python3", script.string(), out.string()};
+  if (quiet) args.emplace_back("--quiet");
+  // its stderr is kept aside: a refusal (exit 2) is its one line, which becomes ours
+  const fs::path log = fs::temp_directory_path() / ("shearperm-report-" + std::to_string(::getpid()) + ".err");
+  const int status = run_program(args, log);
+  std::ifstream in(log);
+  const std::string messages((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::error_code ec;
+  fs::remove(log, ec);
+  if (status == 2) {
+    std::string line = messages.substr(0, messages.find('\n'));
+    throw InputError(line.empty() ? out.string() + ": the report generator refused it" : line);
+  }
+  std::cerr << messages;  // warnings on success, or the traceback of a failure
+  if (status != 0) throw RuntimeError("report: " + script.string() + " failed (exit " + std::to_string(status) + ")");
+}
+
+Subcommand add_report(CLI::App& root, const GlobalOptions& global) {
+  auto out = std::make_shared<std::string>();
+  CLI::App* cmd = root.add_subcommand("report", "the method-validation report of a finished campaign: OUT/report/index.html");
+  cmd->add_option("out", *out, "a `shearperm reproduce` campaign directory OUT/")->required();
+  return {cmd, [out, &global] {
+    if (!fs::is_directory(*out)) throw InputError(*out, 0, "not a directory", "give the OUT/ of `shearperm reproduce`");
+    make_report(*out, global.quiet);
+    emit_json({{"report", (fs::path(*out) / "report" / "index.html").string()}}, "");
+  }};
+}
+
+}  // namespace shearperm::app
