@@ -565,7 +565,7 @@ void crosschecks_stage(Context& c, const std::vector<Cell>& cells) {
 void results_stage(Context& c, const std::vector<Cell>& cells) {
   std::string text;
   for (const auto& [name, fp] : c.fingerprint) text += name + " " + fp + "\n";
-  stage(c, "results", fingerprint_of(text + "results v2"), {c.request.out / "results.json"}, [&] {
+  stage(c, "results", fingerprint_of(text + "results v3"), {c.request.out / "results.json"}, [&] {
     CampaignData d;
     d.summary = read_json(c.run / "summary.json");
     d.band = read_json(c.run / "band.json");

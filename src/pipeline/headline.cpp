@@ -90,9 +90,11 @@ nlohmann::json closest_counts(const std::filesystem::path& csv, std::size_t colu
   int rows = 0;
   for (const auto& [name, n] : count) rows += n;
   if (rows == 0) return nullptr;  // nothing solved (e.g. block = false)
-  std::string best = "geometric";
+  int most = 0;
+  for (const auto& [name, n] : count) most = std::max(most, n);
+  std::string best;  // every mean chosen `most` times, "a/b" for a tie (no tie-break toward the paper)
   for (const auto& [name, n] : count)
-    if (n > count[best]) best = name;
+    if (n == most) best += (best.empty() ? "" : "/") + name;
   return {{"counts", count}, {"most_often", best}, {"paper", "geometric"}, {"within", best == "geometric"}};
 }
 
