@@ -673,8 +673,8 @@ def add_edge_fraction_axis(ax, r, rows):
 
 MORPH_PANELS = [  # (column, y label, scale)
     ("porosity", "porosity φ (–)", 1.0),
-    ("euler_26", "Euler number χ, 26-connected solid (–)", 1.0),
-    ("euler_6", "Euler number χ, 6-connected solid (–)", 1.0),
+    ("euler_26", "Euler number χ of the pores, 26-connected (–)", 1.0),
+    ("euler_6", "Euler number χ of the pores, 6-connected (–)", 1.0),
     ("surface_to_pore_volume", "surface / pore volume S/V_p (1/m)", 1.0),
 ]
 
