@@ -56,6 +56,9 @@ shearperm_script_test(crosscheck.openfoam foam/crosscheck_openfoam.py crosscheck
 shearperm_script_test(cli.upscale upscale/test_upscale_cli.py unit 120)
 # the campaign on tests/pipeline/tiny.toml: finite headline numbers, the stage cache, resume after SIGKILL, bad input
 shearperm_script_test(cli.reproduce pipeline/test_reproduce_cli.py unit 900)
+# the report of a tiny campaign in headless Chromium (skipped without it)
+shearperm_script_test(report.browser report/test_report_browser.py unit 600)
+set_tests_properties(report.browser PROPERTIES SKIP_RETURN_CODE 77)
 # OpenFOAM Darcy flow (simpleFoam + DarcyForchheimer per unit cell) against `shearperm upscale` (Q1 FEM)
 shearperm_script_test(crosscheck.openfoam_darcy upscale/crosscheck_openfoam_darcy.py crosscheck 120)
 set_tests_properties(crosscheck.openfoam_darcy PROPERTIES SKIP_RETURN_CODE 77)
