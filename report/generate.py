@@ -431,40 +431,35 @@ def draw_fig04_mean_stress(c):
                  "vertical stress the servo holds and the paper's compaction stress (star at 0%).")
 
 
-def draw_fig05_porosity_dilation(c):
+def history_pair(c, left, right, paper_name, paper_label):
+    """Two history columns against strain side by side: `left` and `right` are (column, y label,
+    scale); the paper's value of `paper_name` (results.json) is drawn at 0% on the left panel."""
     h = c.history
-    h.need("strain", "porosity", "volumetric_strain")
+    h.need("strain", left[0], right[0])
     g = pct(h.column("strain"))
     fig, ax = new_fig(1, 2, 11, 4.2)
-    a1, a2 = ax[0]
-    a1.plot(g, h.column("porosity"), color="tab:blue", label="this run (whole sample)")
-    paper_point(a1, 0.0, paper(c, "compacted_porosity"), label="paper after compaction (±tolerance)")
-    a1.set_ylabel("porosity φ (–)")
-    a2.plot(g, pct(h.column("volumetric_strain")), color="tab:blue", label="this run")
-    a2.axhline(0, color="grey", lw=0.8)
-    a2.set_ylabel("volumetric strain ε_v (%, dilation > 0)")
-    for a in (a1, a2):
+    for a, (column, ylabel, scale) in zip(ax[0], (left, right)):
+        a.plot(g, np.asarray(h.column(column), dtype=float) * scale, color="tab:blue", label="this run")
+        a.set_ylabel(ylabel)
+    paper_point(ax[0][0], 0.0, paper(c, paper_name), label=paper_label)
+    for a in ax[0]:
         strain_axis(a)
         a.legend(fontsize=8)
+    return fig, ax[0]
+
+
+def draw_fig05_porosity_dilation(c):
+    fig, (_, a2) = history_pair(c, ("porosity", "porosity φ (–)", 1.0), ("volumetric_strain", "volumetric strain ε_v (%, dilation > 0)", 100.0),
+                                "compacted_porosity", "paper after compaction (±tolerance)")
+    a2.axhline(0, color="grey", lw=0.8)
     return fig, ("Porosity of the whole sample (left) and volumetric strain (right, positive = dilation) against shear "
                  "strain. Star: the paper's compacted porosity 0.337 at the start of shear; the paper gives no "
                  "whole-sample porosity or dilation value during shear to draw.")
 
 
 def draw_fig06_coordination_sliding(c):
-    h = c.history
-    h.need("strain", "coordination", "sliding_fraction")
-    g = pct(h.column("strain"))
-    fig, ax = new_fig(1, 2, 11, 4.2)
-    a1, a2 = ax[0]
-    a1.plot(g, h.column("coordination"), color="tab:blue", label="this run")
-    paper_point(a1, 0.0, paper(c, "compacted_coordination"), label="paper after compaction (±tolerance)")
-    a1.set_ylabel("coordination number Z (contacts per grain, –)")
-    a2.plot(g, pct(h.column("sliding_fraction")), color="tab:blue", label="this run")
-    a2.set_ylabel("sliding contacts (% of contacts)")
-    for a in (a1, a2):
-        strain_axis(a)
-        a.legend(fontsize=8)
+    fig, _ = history_pair(c, ("coordination", "coordination number Z (contacts per grain, –)", 1.0), ("sliding_fraction", "sliding contacts (% of contacts)", 100.0),
+                          "compacted_coordination", "paper after compaction (±tolerance)")
     return fig, ("Coordination number (left) and the fraction of contacts at the Coulomb limit (right) against shear "
                  "strain. Star: the paper's coordination 5.52 after compaction.")
 

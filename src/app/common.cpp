@@ -34,10 +34,6 @@ void emit_json(const nlohmann::json& result, const std::string& out_path) {
   std::cout << text << std::flush;
 }
 
-double seconds_since(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
-
 int run_program(const std::vector<std::string>& args, const std::filesystem::path& stderr_file) {
   std::vector<char*> argv;
   for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));

@@ -14,6 +14,7 @@
 #include <array>
 #include <optional>
 
+#include "core/seconds_since.hpp"
 #include "voxel/geometry.hpp"
 #include "voxel/particles_io.hpp"
 
@@ -104,7 +105,5 @@ void write_checkpoint(const std::filesystem::path& path, const std::string& magi
 void read_checkpoint(const std::filesystem::path& path, const std::string& magic, std::uint64_t fingerprint,
                      const std::function<void(std::istream&)>& body);
 
-/// Seconds since `start` (steady clock).
-double seconds_since(std::chrono::steady_clock::time_point start);
 
 }  // namespace shearperm::app

@@ -15,6 +15,7 @@
 #include "core/csv_table.hpp"
 #include "core/error.hpp"
 #include "core/parse.hpp"
+#include "core/seconds_since.hpp"
 #include "lbm/permeability.hpp"
 #include "openfoam_case/foam_permeability.hpp"
 #include "pipeline/campaign_progress.hpp"
@@ -49,8 +50,6 @@ struct Cell {
 
 std::string strain_label(double s) { return fmt::format("{:.3f}", s); }
 std::string cell_key(const Cell& c, double strain) { return fmt::format("c{:02d}_s{}", c.id, strain_label(strain)); }
-
-double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 struct Context {
   const CampaignRequest& request;
