@@ -22,16 +22,31 @@ Reads only OUT/'s files:
   optional  cells.json         which cells form the 3 x 3 band block (else all but the host cells)
             shear/scene.json   grain size d50 and settings
             provenance.json    commit, compiler, libraries, machine, threads, date
-            calibrate.json     speed against accuracy studies
-            fields/*.vti       LBM velocity fields (VTK ImageData, ASCII, binary or appended)
+            calibrate.json     speed against accuracy studies (the calibrate stage; format below)
+            fields/*.vti       LBM velocity fields cCC_sSTRAIN_AXIS.vti (VTK ImageData, ASCII, binary or appended)
+
+calibrate.json (written by the calibrate stage; every list present is charted and tabulated, the others read
+"not run"; errors and changes are relative, the report shows them in %):
+  cell            {box: [x0, y0, z0, x1, y1, z1] m, lbm_cube_edge: m, axis}: the cell the studies cut their cube from
+  voxel_measures  [{voxel m, porosity, euler_26, surface_to_pore_volume 1/m, porosity_error, euler_error, sv_error}]:
+                  changes against the finest voxel (whose row holds 0)
+  lbm_voxel       [{voxel m, k m², k_change (against the finest voxel), steps, wall_s, status, collision, tau,
+                  gradient, cube_edge m, voxels, fluid_nodes, max_mach, percolating}]
+  lbm_stability   [{sweep: tau | gradient, collision: bgk | trt, tau, gradient, status: converged | not converged |
+                  diverged, k, k_error (against the campaign's own solve; both absent when diverged), reason (when
+                  diverged), steps, wall_s, max_mach}]
+  dem_timestep    [{safety, dt s, status: stable | energy drift | blow-up, energy_error, peak_ratio, peak_strain,
+                  residual_ratio, dilation, grains, steps, wall_s, peak_ratio_change, residual_ratio_change,
+                  dilation_change, largest_change, within_1pct}]; a blow-up row has only safety, status, reason
+  dem_stability   [{safety, status}]
+  choices         {study: text}: the setting the campaign used and what it costs, written under that study's chart
+  campaign        optional {voxel m, tau, gradient, collision, safety}: the campaign's settings, marked in the
+                  charts; without it the voxel comes from rev.csv, the safety from shear/summary.json
+                  (dt / critical_step), collision, τ and gradient from choices.lbm_stability
 
 Optional formats this script defines (no stage writes them yet):
   provenance.json  {"commit", "compiler", "libraries": {name: version}, "machine", "threads", "date", ...}:
                    every key is shown in the header; absent keys read "unknown".
-  calibrate.json   {"lbm_voxel": [{voxel (m), k (m²), wall_s}], "dem_timestep": [{safety, energy_error,
-                   peak_ratio, wall_s}], "voxel_measures": [{voxel (m), porosity_error, euler_error, sv_error}],
-                   "lbm_stability": [{collision, tau, gradient, status, k_error}], "dem_stability":
-                   [{safety, status}]}: each list present is charted and tabulated, the others read "not run".
 
 Writes OUT/report/index.html with figNN_*.png (and calib_*.png) beside it. The report is built in a
 temporary folder inside OUT/ and renamed into place, so a failed run leaves no half-written report.
@@ -56,10 +71,12 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+import matplotlib.lines  # noqa: E402
+import matplotlib.ticker  # noqa: E402
 
 DARCY = 9.869233e-13  # m² per darcy
 PAPER_LAST_STRAIN = 0.12  # the paper's band/host values are stated at 12% shear strain
-STAGE_ORDER = ["shear", "band", "voxelize", "morph", "perm", "upscale", "kc", "rev", "block", "crosschecks", "results"]
+STAGE_ORDER = ["shear", "band", "voxelize", "morph", "perm", "upscale", "kc", "rev", "block", "crosschecks", "calibrate", "results"]
 REQUIRED = {  # file under OUT/ -> the stage that writes it
     "shear/history.csv": "shear", "shear/profiles.csv": "shear", "shear/fabric.csv": "shear",
     "shear/summary.json": "shear", "shear/band.json": "shear", "cells.csv": "perm",
@@ -670,8 +687,27 @@ MORPH_PANELS = [  # (column, y label, scale)
     ("porosity", "porosity φ (–)", 1.0),
     ("euler_26", "Euler number χ of the pores, 26-connected (–)", 1.0),
     ("euler_6", "Euler number χ of the pores, 6-connected (–)", 1.0),
-    ("surface_to_pore_volume", "surface / pore volume S/V_p (1/m)", 1.0),
+    ("surface_to_pore_volume", "surface / pore volume S/V_p (1/mm)", 1e-3),
 ]
+# the paper's Fig. 12 text: Euler numbers of the pore space "from around -500 to -250" over all cells; S/V of the
+# host matrix 11.5 to 12 mm⁻¹, flat over strain; S/V of the band from about 12.5 mm⁻¹ at 0% to 10 mm⁻¹ at 12%
+PAPER_EULER = (-500.0, -250.0)
+PAPER_SV_HOST = (11.5e3, 12.0e3)  # 1/m
+PAPER_SV_BAND = ((0.0, 12.5e3), (100 * PAPER_LAST_STRAIN, 10.0e3))  # (strain %, 1/m) at both ends
+
+
+def paper_morphology(ax, col, scale):
+    """The paper's Euler band and S/V values on the Fig. 12 panel of column `col` (drawn in the panel's units)."""
+    if col == "euler_26":
+        ax.axhspan(PAPER_EULER[0] * scale, PAPER_EULER[1] * scale, color="black", alpha=0.08, lw=0, zorder=0,
+                   label=f"paper: around {PAPER_EULER[0]:g} to {PAPER_EULER[1]:g}".replace("-", "−"))
+    elif col == "surface_to_pore_volume":
+        lo, hi = (v * scale for v in PAPER_SV_HOST)
+        ax.axhspan(lo, hi, color=ZONE_COLOR["host matrix"], alpha=0.15, lw=0, zorder=0,
+                   label=f"paper host matrix: S/V ≈ {PAPER_SV_HOST[0] / 1e3:g}–{PAPER_SV_HOST[1] / 1e3:g} mm⁻¹")
+        (x0, y0), (x1, y1) = PAPER_SV_BAND
+        ax.plot([x0, x1], [y0 * scale, y1 * scale], ls="--", lw=1.5, marker="*", ms=9,
+                label=f"paper shear band: S/V ≈ {y0 / 1e3:g} → {y1 / 1e3:g} mm⁻¹ ({x0:g}–{x1:g}%)", **PAPER)
 
 
 def draw_fig12_cell_measures(c):
@@ -686,6 +722,7 @@ def draw_fig12_cell_measures(c):
     step = zone_step(strains)
     for a, (col, label, scale) in zip(panels, morph):
         draw_zone_stats(a, zone_stats(t, morph_rows(c), col, strains), scale, step)
+        paper_morphology(a, col, scale)
         a.set_ylabel(label)
         if col == "porosity":
             for name, zone, marker in (("porosity_band_cells", "band", "*"), ("porosity_host_cells", "host", "D")):
@@ -705,8 +742,13 @@ def draw_fig12_cell_measures(c):
     fig.legend(handles, labels, loc="lower center", ncol=min(6, len(labels)), fontsize=8, bbox_to_anchor=(0.5, -0.06))
     return fig, ("Morphology and LBM permeability of the unit cells against shear strain, grouped by zone: the mean "
                  "of the zone's cells with min/max whiskers (zones offset slightly in strain for legibility). Last "
-                 "panel: mean k_y of the band cells over the host cells'. Stars: the paper's band porosity ≈0.40, host "
-                 "≈0.342 and k band/host along y of 2–2.5, all at 12% strain.")
+                 "panel: mean k_y of the band cells over the host cells'. Black markers: the paper's band porosity ≈0.40, "
+                 "host ≈0.342 and k band/host along y of 2–2.5, all at 12% strain. Grey band (26-connected Euler "
+                 "panel): the paper's Euler numbers of the pore space, around −500 to −250 over all cells (the paper "
+                 "does not say which connectivity). S/V panel, in mm⁻¹: green band, the paper's host matrix "
+                 "S/V ≈ 11.5–12 mm⁻¹, flat over strain; dashed, its band S/V falling from about 12.5 mm⁻¹ at 0% to "
+                 "10 mm⁻¹ at 12%. The paper's values are read off its text on Fig. 12 (cells of its own size and "
+                 "voxel).")
 
 
 def zone_step(strains):
@@ -981,18 +1023,39 @@ def vti_array(attrs, text, raw, appended_at, root):
 
 def draw_fig13_velocity(c):
     if not c.fields:
-        raise NotRun("no OUT/fields/*.vti velocity fields (the campaign does not write them yet)")
+        raise NotRun("no OUT/fields/*.vti velocity fields (the rev stage of a current shearperm writes them, for its percolating cells at its last strain)")
     files = c.fields[:4]
-    fig, ax = new_fig(1, len(files), 4.6 * len(files), 4.6)
+    fig, ax = new_fig(1, len(files), 4.8 * len(files), 4.8)
+    names, images = [], []
     for a, path in zip(ax[0], files):
-        draw_velocity_slice(fig, a, path)
-    more = f" (first 4 of {len(c.fields)} files)" if len(c.fields) > 4 else ""
-    return fig, ("LBM velocity magnitude on the middle z-slice of each velocity field in OUT/fields/" + more + ", "
-                 "in units of the intrinsic velocity u μ/|∇p| (m²); grey: solid. Paper's Fig. 13 shows the same "
-                 "slices without values to draw.")
+        who = field_name(c, path)
+        images.append(draw_velocity_slice(a, path, who))
+        names.append(f"{path.name}: {who}")
+    top = max((float(im.get_array().max()) for im in images if im.get_array().count()), default=1.0)
+    for im in images:
+        im.set_clim(0.0, top)
+    fig.colorbar(images[0], ax=list(ax[0]), shrink=0.85, label="|u| μ/|∇p| (m²), one scale for all panels")
+    more = f" (the first 4 of {len(c.fields)} files)" if len(c.fields) > 4 else ""
+    return fig, (f"LBM velocity magnitude on the middle z-slice of the velocity fields in OUT/fields/{more}: "
+                 f"{'; '.join(names)}. Velocity per unit driving gradient, |u| μ/|∇p| (m²), on the cell's own "
+                 "x–y coordinates, one colour scale; grey: solid. The paper's Fig. 13 shows such slices without values to draw.")
 
 
-def draw_velocity_slice(fig, ax, path):
+def field_name(c, path):
+    """'cell 1 (shear band), γ = 4%, flow along y' from a field's name cCC_sSTRAIN_AXIS (the perm job key)."""
+    m = re.fullmatch(r"c(\d+)_s([0-9.]+)_(\w+)", path.stem)
+    if not m:
+        return path.stem
+    cell, strain, axis = int(m.group(1)), float(m.group(2)), m.group(3)
+    zone = next((r.get("zone") for r in c.cells.rows if num(r.get("cell")) == cell), None)
+    cells = c.cells_json.get("cells") if isinstance(c.cells_json, dict) else None
+    for e in cells if isinstance(cells, list) else []:
+        if isinstance(e, dict) and num(e.get("id")) == cell and isinstance(e.get("zone"), str):
+            zone = e["zone"]
+    return f"cell {cell} ({zone or 'zone unknown'}), γ = {100 * strain:g}%, flow along {axis}"
+
+
+def draw_velocity_slice(ax, path, title):
     cells, spacing, origin, arrays = read_vti(path)
     vel = arrays.get("velocity")
     if vel is None:
@@ -1008,89 +1071,382 @@ def draw_velocity_slice(fig, ax, path):
     cmap = plt.get_cmap("magma").copy()
     cmap.set_bad("0.75")
     im = ax.imshow(img, origin="lower", extent=extent, cmap=cmap, interpolation="nearest")
-    fig.colorbar(im, ax=ax, shrink=0.8, label="|u| μ/|∇p| (m²)")
     z = (origin[2] + (k + 0.5) * spacing[2]) * 1e3
-    ax.set_title(f"{path.stem}: slice {k + 1} of {vel.shape[0]}, z = {z:.2f} mm", fontsize=9)
+    ax.set_title(f"{title}\nmiddle slice {k + 1} of {vel.shape[0]}, z = {z:.2f} mm", fontsize=9)
     ax.set_xlabel("x (mm)")
     ax.set_ylabel("y (mm)")
+    return im
 
 
 # ---------------------------------------------------------------- Speed against accuracy (calibrate.json)
 
-def draw_calib_lbm_voxel(rows):
-    fig, ax = new_fig(1, 2, 10, 3.8)
+COLLISION_COLOR = {"trt": "tab:blue", "bgk": "tab:red"}
+LBM_STATUS = ["converged", "not converged", "diverged"]
+DEM_STATUS = ["stable", "energy drift", "blow-up"]
+DEM_STATUS_COLOR = {"stable": "tab:green", "energy drift": "tab:orange", "blow-up": "tab:red"}
+CAMPAIGN = dict(color="tab:purple", ls="--", lw=1.3, zorder=4)
+BOTTOM = 0.04  # where a failed run's cross sits, as a fraction of the axis height
+
+
+def calib_rows(rows, x):
+    """The rows sorted by the numeric column x (rows without it last)."""
+    return sorted(rows, key=lambda r: (num(r.get(x)) is None, num(r.get(x)) or 0.0))
+
+
+def lbm_marker(status, color):
+    """Marker style of an LBM solve: converged filled circle, not converged open circle, diverged cross."""
+    if status == "diverged":
+        return dict(marker="x", ms=8, mew=2, color=color, ls="none")
+    if status == "converged":
+        return dict(marker="o", ms=6, color=color, ls="none")
+    return dict(marker="o", ms=7, mfc="none", mew=1.5, color=color, ls="none")
+
+
+def mark_campaign(ax, x, text="campaign"):
+    """The campaign's setting x as a vertical dashed line with a label at the top of the axis."""
+    if x is None:
+        return
+    ax.axvline(x, label="campaign setting", **CAMPAIGN)
+    ax.annotate(text, xy=(x, 1.0), xycoords=("data", "axes fraction"), xytext=(0, 2), textcoords="offset points",
+                ha="center", va="bottom", fontsize=8, color=CAMPAIGN["color"], annotation_clip=False)
+
+
+def plot_failed(ax, xs, **style):
+    """Runs without a value (diverged, blown up) as crosses at the bottom of the axis (see bottom_strip)."""
+    if xs:
+        ax.plot(xs, [BOTTOM] * len(xs), "x", ms=9, mew=2, transform=ax.get_xaxis_transform(), clip_on=False, **style)
+        ax.failed_crosses = True
+
+
+def pad_y(ax, below=0.0, above=0.0):
+    """Extends the y axis by these fractions of its height, in its own scale (linear, log or symlog)."""
+    scale = ax.yaxis.get_transform()
+    lo, hi = ax.get_ylim()
+    tlo, thi = scale.transform(np.array([[lo], [hi]], dtype=float)).ravel()
+    new = scale.inverted().transform(np.array([[tlo - below * (thi - tlo)], [thi + above * (thi - tlo)]])).ravel()
+    ax.set_ylim(float(new[0]), float(new[1]))
+
+
+def bottom_strip(ax, fraction=0.1):
+    """Extends the y axis downwards by `fraction` of its height, so the crosses of plot_failed sit below every
+    data point; call it after the last plot on the axis."""
+    if getattr(ax, "failed_crosses", False):
+        pad_y(ax, below=fraction)
+
+
+def percent_symlog(ax, linthresh=1.0):
+    """A y axis in % that is linear within ±linthresh and logarithmic beyond, ticks written plainly."""
+    ax.set_yscale("symlog", linthresh=linthresh, linscale=1.0)
+    ax.yaxis.set_major_formatter(matplotlib.ticker.FuncFormatter(lambda v, _: f"{v:g}"))
+
+
+def rev_voxel(c):
+    """The campaign's voxel edge (m) as rev.csv's edge_m / edge_voxels, else None."""
+    if not {"edge_m", "edge_voxels"} <= set(c.rev.header):
+        return None
+    vox = c.rev.column("edge_m") / c.rev.column("edge_voxels")
+    vox = vox[np.isfinite(vox) & (vox > 0)]
+    return float(np.median(vox)) if vox.size else None
+
+
+def campaign_settings(c, cal):
+    """The settings the campaign's own runs used: calibrate.json "campaign", else what other files tell (voxel
+    from rev.csv, safety = dt / critical_step of shear/summary.json, collision, τ and gradient from the
+    lbm_stability choice text). {voxel, tau, gradient, collision, safety, inferred: [what was inferred]}."""
+    given = cal.get("campaign") if isinstance(cal.get("campaign"), dict) else {}
+    s = {k: num(given.get(k)) for k in ("voxel", "tau", "gradient", "safety")}
+    s["collision"] = str(given["collision"]).lower() if isinstance(given.get("collision"), str) else None
+    inferred = []
+    if s["voxel"] is None and rev_voxel(c) is not None:
+        s["voxel"] = rev_voxel(c)
+        inferred.append("voxel from rev.csv")
+    dt, crit = num(c.summary.get("dt")), num(c.summary.get("critical_step"))
+    if s["safety"] is None and dt and crit:
+        s["safety"] = dt / crit
+        inferred.append("safety from shear/summary.json dt / critical_step")
+    choices = cal.get("choices") if isinstance(cal.get("choices"), dict) else {}
+    text = choices.get("lbm_stability") if isinstance(choices.get("lbm_stability"), str) else ""
+    m = re.search(r"\b(TRT|BGK)\b at τ = ([0-9.eE+-]*[0-9]).*?gradient of ([0-9.eE+-]*[0-9])", text)
+    found = []
+    for key, value in (zip(("collision", "tau", "gradient"), (m.group(1).lower(), num(m.group(2)), num(m.group(3))))
+                       if m else ()):
+        if s[key] is None and value is not None:
+            s[key] = value
+            found.append(key)
+    if found:
+        inferred.append(f"{', '.join('τ' if k == 'tau' else k for k in found)} from the lbm_stability choice text")
+    s["inferred"] = inferred
+    return s
+
+
+def calib_cell_text(c, cal, flow=True):
+    """Which cube the studies solved: 'the 2 mm cube cut from cell 1 (shear band; box …), flow along y'."""
+    cell = cal.get("cell") if isinstance(cal.get("cell"), dict) else {}
+    box = cell.get("box") if isinstance(cell.get("box"), list) and len(cell.get("box")) == 6 else None
+    box = [num(v) for v in box] if box else None
+    edge, axis = num(cell.get("lbm_cube_edge")), cell.get("axis")
+    parts = [f"the {1e3 * edge:g} mm cube" if edge else "a cube"]
+    if box and None not in box:
+        where = ", ".join(f"{n} {1e3 * box[i]:.2f}–{1e3 * box[i + 3]:.2f}" for i, n in enumerate("xyz"))
+        cell, zone = cell_at(c, [(box[i] + box[i + 3]) / 2 for i in range(3)])
+        parts.append(f"cut from cell {cell} ({zone}; box {where} mm)" if cell else f"cut from the cell box {where} mm")
+    text = " ".join(parts)
+    return text + (f", flow along {axis}" if flow and isinstance(axis, str) else "")
+
+
+def cell_at(c, centre):
+    """(id text, zone) of the cells.json cell centred at `centre` (m), else (None, None)."""
+    cells = c.cells_json.get("cells") if isinstance(c.cells_json, dict) else None
+    for e in cells if isinstance(cells, list) else []:
+        ce = e.get("centre") if isinstance(e, dict) else None
+        size = num(e.get("size")) if isinstance(e, dict) else None
+        if isinstance(ce, list) and len(ce) == 3 and size and all(
+                num(a) is not None and abs(num(a) - b) < 1e-3 * size for a, b in zip(ce, centre)):
+            return fmt(e.get("id")), str(e.get("zone", "zone unknown"))
+    return None, None
+
+
+def bottom_legend(fig, handles, ncol=6):
+    labels = [h.get_label() for h in handles]
+    fig.legend(handles, labels, loc="upper center", ncol=min(ncol, len(labels)), fontsize=8, bbox_to_anchor=(0.5, -0.01))
+
+
+def campaign_handle():
+    return matplotlib.lines.Line2D([], [], label="campaign setting", **CAMPAIGN)
+
+
+def draw_calib_voxel_measures(c, rows, cal, camp):
+    rows = calib_rows(rows, "voxel")
+    fig, ax = new_fig(1, 1, 7.5, 4.0)
+    a = ax[0][0]
     v = np.array([fnan(r.get("voxel")) for r in rows]) * 1e3
-    ax[0][0].plot(*finite_xy(v, [fnan(r.get("k")) / DARCY for r in rows]), "o-")
-    ax[0][0].set_ylabel("k (darcy)")
-    ax[0][1].plot(*finite_xy(v, [fnan(r.get("wall_s")) for r in rows]), "o-", color="tab:red")
-    ax[0][1].set_ylabel("LBM wall time (s)")
-    ax[0][1].set_yscale("log")
-    for a in ax[0]:
+    for key, label, marker in (("porosity_error", "porosity φ", "o"), ("euler_error", "Euler number χ (26-connected)", "s"),
+                               ("sv_error", "surface / pore volume S/V", "^")):
+        a.plot(*finite_xy(v, pct([fnan(r.get(key)) for r in rows])), marker=marker, ls="-", label=label)
+    a.axhline(0, color="grey", lw=0.8)
+    mark_campaign(a, 1e3 * camp["voxel"] if camp["voxel"] else None)
+    finest = np.nanmin(v) if np.isfinite(v).any() else None
+    a.set_xlabel("voxel edge (mm)")
+    a.set_ylabel(f"change against the finest voxel{f' ({finest:g} mm)' if finest else ''} (%)")
+    a.grid(alpha=0.3)
+    a.legend(fontsize=8, loc="best")
+    return fig, (f"Pore measures of {calib_cell_text(c, cal, flow=False)}: relative change "
+                 "of the porosity, the Euler number (26-connected) and the surface to pore volume ratio against the "
+                 "finest voxel, at each voxel edge. Dashed purple: the campaign's voxel.")
+
+
+def draw_calib_lbm_voxel(c, rows, cal, camp):
+    rows = calib_rows(rows, "voxel")
+    fig, ax = new_fig(1, 2, 11, 4.0)
+    a1, a2 = ax[0]
+    v = [1e3 * fnan(r.get("voxel")) for r in rows]
+    for a, values in ((a1, [100 * fnan(r.get("k_change")) for r in rows]), (a2, [fnan(r.get("wall_s")) for r in rows])):
+        a.plot(*finite_xy(v, values), "-", color="tab:blue", lw=1, alpha=0.6)
+        for status in LBM_STATUS:
+            sub = [(x, y) for x, y, r in zip(v, values, rows) if str(r.get("status")) == status]
+            if sub and status != "diverged":
+                a.plot(*finite_xy(*zip(*sub)), **lbm_marker(status, "tab:blue"), label=status)
+        plot_failed(a, [x for x, r in zip(v, rows) if str(r.get("status")) == "diverged"], color="tab:blue", label="diverged")
         a.set_xlabel("voxel edge (mm)")
         a.grid(alpha=0.3)
-    return fig, "LBM permeability (left) and wall time (right) of the same cell at decreasing voxel edge."
+        mark_campaign(a, 1e3 * camp["voxel"] if camp["voxel"] else None)
+    a1.axhline(0, color="grey", lw=0.8)
+    finest = min((x for x in v if np.isfinite(x)), default=None)
+    a1.set_ylabel(f"k change against the finest voxel{f' ({finest:g} mm)' if finest else ''} (%)")
+    a2.set_ylabel("LBM wall time (s)")
+    if any((num(r.get("wall_s")) or 0) > 0 for r in rows):
+        a2.set_yscale("log")
+    for a in (a1, a2):
+        bottom_strip(a)
+    handles, _ = unique_legend([a1, a2])
+    bottom_legend(fig, handles)
+    return fig, (f"LBM permeability of {calib_cell_text(c, cal)}, solved at each voxel edge: the change of k against "
+                 "the finest voxel (left) and the solve's wall time (right, log scale). Open circles: solves that did "
+                 "not converge; crosses at the bottom: diverged. Dashed purple: the campaign's voxel.")
 
 
-def draw_calib_dem_timestep(rows):
-    fig, ax = new_fig(1, 3, 14, 3.8)
+def draw_calib_lbm_stability(c, rows, cal, camp):
+    fig, ax = new_fig(1, 2, 12, 4.3, sharey=True)
+    panels = (("tau", "tau", "τ sweep: relaxation time τ (lattice units, –)", False),
+              ("gradient", "gradient", "gradient sweep: pressure gradient (lattice units, –)", True))
+    collisions = sorted({str(r.get("collision")).lower() for r in rows})
+    for a, (sweep, x, xlabel, logx) in zip(ax[0], panels):
+        sub = [r for r in rows if str(r.get("sweep")) == sweep]
+        for col in collisions:
+            color = COLLISION_COLOR.get(col, "tab:grey")
+            cr = calib_rows([r for r in sub if str(r.get("collision")).lower() == col], x)
+            ok = [r for r in cr if str(r.get("status")) != "diverged"]
+            a.plot(*finite_xy([fnan(r.get(x)) for r in ok], [100 * fnan(r.get("k_error")) for r in ok]), "-", color=color,
+                   lw=1, alpha=0.6)
+            for status in ("converged", "not converged"):
+                sr = [r for r in ok if str(r.get("status")) == status]
+                if sr:
+                    a.plot(*finite_xy([fnan(r.get(x)) for r in sr], [100 * fnan(r.get("k_error")) for r in sr]),
+                           **lbm_marker(status, color))
+            plot_failed(a, [fnan(r.get(x)) for r in cr if str(r.get("status")) == "diverged"], color=color)
+        if not sub:
+            a.text(0.5, 0.5, f"no {sweep} sweep in calibrate.json", transform=a.transAxes, ha="center", color="grey")
+        if logx and any((num(r.get(x)) or 0) > 0 for r in sub):
+            a.set_xscale("log")
+        a.axhline(0, color="grey", lw=0.8)
+        mark_campaign(a, camp["tau"] if sweep == "tau" else camp["gradient"])
+        a.set_xlabel(xlabel)
+        a.grid(alpha=0.3, which="both" if not logx else "major")
+    percent_symlog(ax[0][0])
+    ax[0][0].set_ylabel("k error against the campaign's solve (%; log beyond ±1%)")
+    failed = any(getattr(a, "failed_crosses", False) for a in ax[0])  # the panels share y
+    pad_y(ax[0][0], below=0.05 + (0.1 if failed else 0.0), above=0.05)  # symlog autoscaling leaves no margin
+    handles = [matplotlib.lines.Line2D([], [], color=COLLISION_COLOR.get(col, "tab:grey"), marker="o", label=col.upper())
+               for col in collisions]
+    handles += [matplotlib.lines.Line2D([], [], label=f"{s}{' (at the bottom)' if s == 'diverged' else ''}",
+                                        **lbm_marker(s, "0.3")) for s in LBM_STATUS]
+    bottom_legend(fig, handles + [campaign_handle()], ncol=7)
+    camp_text = f" Dashed purple: the campaign's setting ({lbm_setting(camp)})." if camp["tau"] is not None or camp["gradient"] is not None else ""
+    return fig, (f"LBM stability on {calib_cell_text(c, cal)}: error of k against the campaign's own solve of the "
+                 "same cube, BGK and TRT, sweeping the relaxation time τ (left) and the pressure gradient (right, log "
+                 "scale). Filled circles: converged; open: not converged within the step limit; crosses at the bottom: "
+                 f"diverged (no k). The y axis is linear within ±1% and logarithmic beyond.{camp_text}")
+
+
+def draw_calib_dem_timestep(c, rows, cal, camp):
+    rows = calib_rows(rows, "safety")
+    fig, ax = new_fig(1, 4, 17, 4.0)
     s = [fnan(r.get("safety")) for r in rows]
-    for a, key, label in zip(ax[0], ("energy_error", "peak_ratio", "wall_s"),
-                             ("energy balance error (–)", "peak stress ratio (–)", "DEM wall time (s)")):
-        a.plot(*finite_xy(s, [fnan(r.get(key)) for r in rows]), "o-")
-        a.set_xlabel("time-step safety factor Δt / Δt_crit (–)")
-        a.set_ylabel(label)
+    status = [str(r.get("status")) for r in rows]
+    failed = [x for x, st in zip(s, status) if st == "blow-up"]
+    panels = ((("energy_error", "energy balance", 100.0),), "energy-balance error (%)"), \
+             ((("peak_ratio", "peak", 1.0), ("residual_ratio", "residual", 1.0)), "stress ratio τ_xy / σ_yy (–)"), \
+             ((("dilation", "dilation", 100.0),), "dilation, volumetric strain ε_v (%)"), \
+             ((("wall_s", "wall time", 1.0),), "DEM wall time (s)")
+    for a, (series, ylabel) in zip(ax[0], panels):
+        for (key, label, scale), line in zip(series, ("-", "--")):
+            y = [fnan(r.get(key)) * scale for r in rows]
+            a.plot(*finite_xy(s, y), line, color="0.45", lw=1, label=f"{label}" if len(series) > 1 else None)
+            for st in DEM_STATUS[:2] + sorted(set(status) - set(DEM_STATUS)):
+                xs, ys = finite_xy([x for x, t in zip(s, status) if t == st], [v for v, t in zip(y, status) if t == st])
+                if xs.size:
+                    a.plot(xs, ys, "o" if line == "-" else "s", ms=6, color=DEM_STATUS_COLOR.get(st, "tab:grey"),
+                           mfc=None if line == "-" else "none", mew=1.5, ls="none")
+        plot_failed(a, failed, color=DEM_STATUS_COLOR["blow-up"])
+        mark_campaign(a, camp["safety"])
+        a.set_xlabel("time-step safety Δt / Δt_crit (–)")
+        a.set_ylabel(ylabel)
         a.grid(alpha=0.3)
-    return fig, "DEM time step: energy error, peak stress ratio and wall time against the safety factor."
+    wall = [num(r.get("wall_s")) for r in rows if num(r.get("wall_s")) is not None]
+    if wall and max(wall) > 0:
+        ax[0][3].set_ylim(0, 1.08 * max(wall))  # from zero: the cost ratio reads off the heights
+    for a in ax[0]:
+        bottom_strip(a)
+    ax[0][1].legend(handles=[matplotlib.lines.Line2D([], [], color="0.45", marker=m, mfc=f, ls=ls, label=lab)
+                             for m, f, ls, lab in (("o", "0.45", "-", "peak"), ("s", "none", "--", "residual"))],
+                    fontsize=8, loc="best")
+    handles = [matplotlib.lines.Line2D([], [], color=DEM_STATUS_COLOR[st], marker="x" if st == "blow-up" else "o",
+                                       mew=2 if st == "blow-up" else 1, ls="none",
+                                       label=st + (" (at the bottom)" if st == "blow-up" else "")) for st in DEM_STATUS]
+    bottom_legend(fig, handles + [campaign_handle()])
+    grains = {fmt(r.get("grains")) for r in rows if num(r.get("grains")) is not None}
+    who = f" of {', '.join(sorted(grains))} grains" if grains else ""
+    safety = f" ({camp['safety']:.3g})" if camp["safety"] is not None else ""
+    return fig, (f"DEM time step: the same short shear{who} at each time-step safety factor (Δt over the critical "
+                 "step): energy-balance error, peak and residual stress ratio, dilation and wall time. Marker colour: "
+                 "the run's outcome; crosses at the bottom: blow-ups (no values). Dashed purple: the campaign's "
+                 f"safety{safety}.")
 
 
-def draw_calib_voxel_measures(rows):
-    fig, ax = new_fig(1, 1, 7, 3.8)
-    v = np.array([fnan(r.get("voxel")) for r in rows]) * 1e3
-    for key, label in (("porosity_error", "porosity"), ("euler_error", "Euler number"), ("sv_error", "S/V")):
-        ax[0][0].plot(*finite_xy(v, [fnan(r.get(key)) for r in rows]), "o-", label=label)
-    ax[0][0].set_xlabel("voxel edge (mm)")
-    ax[0][0].set_ylabel("relative error against the finest (–)")
-    ax[0][0].grid(alpha=0.3)
-    ax[0][0].legend(fontsize=8)
-    return fig, "Voxel measures: relative error of porosity, Euler number and S/V against the voxel edge."
-
-
-def draw_calib_lbm_stability(rows):
-    fig, ax = new_fig(1, 1, 7, 3.8)
+def draw_calib_dem_stability(c, rows, cal, camp):
+    rows = calib_rows(rows, "safety")
+    statuses = DEM_STATUS + sorted({str(r.get("status")) for r in rows} - set(DEM_STATUS))
+    fig, ax = new_fig(1, 1, 8, 2.6)
     a = ax[0][0]
-    for col in sorted({str(r.get("collision")) for r in rows}):
-        sub = [r for r in rows if str(r.get("collision")) == col]
-        ok = [r for r in sub if str(r.get("status")) in ("ok", "converged", "stable")]
-        bad = [r for r in sub if r not in ok]
-        line, = a.plot(*finite_xy([fnan(r.get("tau")) for r in ok], [fnan(r.get("k_error")) for r in ok]),
-                       "o", label=f"{col}: stable")
-        a.plot([fnan(r.get("tau")) for r in bad], [0.0] * len(bad), "x", ms=9, color=line.get_color(),
-               label=f"{col}: {', '.join(sorted({str(r.get('status')) for r in bad}))}" if bad else None)
-    a.set_xlabel("relaxation time τ (lattice units, –)")
-    a.set_ylabel("relative k error (–); unstable at 0")
+    for st in statuses:
+        xs = [fnan(r.get("safety")) for r in rows if str(r.get("status")) == st]
+        if xs:
+            a.plot(xs, [statuses.index(st)] * len(xs), "x" if st == "blow-up" else "o", ms=9, mew=2,
+                   color=DEM_STATUS_COLOR.get(st, "tab:grey"), ls="none")
+    a.set_yticks(range(len(statuses)), statuses)
+    a.set_ylim(-0.5, len(statuses) - 0.5)
+    mark_campaign(a, camp["safety"])
+    a.set_xlabel("time-step safety Δt / Δt_crit (–)")
+    a.set_ylabel("outcome")
     a.grid(alpha=0.3)
-    a.legend(fontsize=8)
-    return fig, "LBM stability: k error of stable runs against τ per collision operator; crosses: runs that failed."
+    return fig, ("DEM stability: the outcome of the shear at each time-step safety factor (stable, energy drift: "
+                 "energy-balance error over 1%, blow-up: the run stopped). Dashed purple: the "
+                 "campaign's safety.")
 
 
-def draw_calib_dem_stability(rows):
-    fig, ax = new_fig(1, 1, 7, 2.8)
-    statuses = sorted({str(r.get("status")) for r in rows})
-    y = [statuses.index(str(r.get("status"))) for r in rows]
-    ax[0][0].plot([fnan(r.get("safety")) for r in rows], y, "o")
-    ax[0][0].set_yticks(range(len(statuses)), statuses)
-    ax[0][0].set_ylim(-0.5, len(statuses) - 0.5)
-    ax[0][0].set_xlabel("time-step safety factor Δt / Δt_crit (–)")
-    ax[0][0].set_ylabel("outcome")
-    ax[0][0].grid(alpha=0.3)
-    return fig, "DEM stability: outcome of the shear at each time-step safety factor."
-
-
-CALIBRATIONS = [("lbm_voxel", "LBM voxel size", draw_calib_lbm_voxel),
+CALIBRATIONS = [("voxel_measures", "Voxel size: pore measures", draw_calib_voxel_measures),
+                ("lbm_voxel", "Voxel size: LBM permeability", draw_calib_lbm_voxel),
+                ("lbm_stability", "LBM stability: collision, τ and pressure gradient", draw_calib_lbm_stability),
                 ("dem_timestep", "DEM time step", draw_calib_dem_timestep),
-                ("voxel_measures", "Voxel measures", draw_calib_voxel_measures),
-                ("lbm_stability", "LBM stability", draw_calib_lbm_stability),
                 ("dem_stability", "DEM stability", draw_calib_dem_stability)]
+
+CALIB_COLUMNS = {  # study -> [(key, header, scale: None for text)]; keys not named follow, CALIB_HIDDEN left out
+    "voxel_measures": [("voxel", "voxel (mm)", 1e3), ("porosity", "φ (–)", 1), ("porosity_error", "φ change (%)", 100),
+                       ("euler_26", "χ 26-conn. (–)", 1), ("euler_error", "χ change (%)", 100),
+                       ("surface_to_pore_volume", "S/V (1/mm)", 1e-3), ("sv_error", "S/V change (%)", 100)],
+    "lbm_voxel": [("voxel", "voxel (mm)", 1e3), ("k", "k (m²)", 1), ("k_change", "k change (%)", 100),
+                  ("status", "status", None), ("steps", "steps", 1), ("wall_s", "wall (s)", 1),
+                  ("max_mach", "max Mach (–)", 1), ("collision", "collision", None), ("tau", "τ (–)", 1),
+                  ("gradient", "gradient (–)", 1), ("cube_edge", "cube edge (mm)", 1e3), ("percolating", "percolating", None)],
+    "lbm_stability": [("sweep", "sweep", None), ("collision", "collision", None), ("tau", "τ (–)", 1),
+                      ("gradient", "gradient (–)", 1), ("status", "status", None), ("k", "k (m²)", 1),
+                      ("k_error", "k error (%)", 100), ("steps", "steps", 1), ("wall_s", "wall (s)", 1),
+                      ("max_mach", "max Mach (–)", 1), ("reason", "reason", None), ("voxel", "voxel (mm)", 1e3),
+                      ("percolating", "percolating", None)],
+    "dem_timestep": [("safety", "safety (–)", 1), ("dt", "Δt (s)", 1), ("status", "status", None),
+                     ("energy_error", "energy error (%)", 100), ("peak_ratio", "peak τ/σ (–)", 1),
+                     ("peak_strain", "peak strain (%)", 100), ("residual_ratio", "residual τ/σ (–)", 1),
+                     ("dilation", "dilation (%)", 100), ("peak_ratio_change", "Δ peak (%)", 100),
+                     ("residual_ratio_change", "Δ residual (%)", 100), ("dilation_change", "Δ dilation (%)", 100),
+                     ("largest_change", "largest Δ (%)", 100), ("within_1pct", "within 1%", None),
+                     ("steps", "steps", 1), ("wall_s", "wall (s)", 1), ("reason", "reason", None)],
+    "dem_stability": [("safety", "safety (–)", 1), ("status", "status", None)],
+}
+CALIB_HIDDEN = {"voxels", "fluid_nodes", "grains"}  # sizes of the run, said in the captions or of no use here
+CALIB_STATUS = {"converged": "ok", "stable": "ok", "diverged": "bad", "blow-up": "bad"}
+
+
+def calib_cell(v, scale):
+    """A table cell of a calibrate.json value: 4 significant digits, integers as written, status coloured."""
+    if isinstance(v, str) and v in CALIB_STATUS:
+        return (esc(v), CALIB_STATUS[v])
+    if scale is None or isinstance(v, (bool, str)) or num(v) is None:
+        return fmt(v)
+    if isinstance(v, int) and scale == 1:
+        return str(v)
+    return f"{num(v) * scale:.4g}"
+
+
+def plain(cell):
+    """The text of a table cell (drops the css class of a (text, class) pair)."""
+    return cell[0] if isinstance(cell, tuple) else cell
+
+
+def calib_table(key, rows):
+    """The study's rows as a table: the columns of CALIB_COLUMNS, then any other key; a column with one value in
+    every row (of several rows) is written once below the table instead."""
+    spec = list(CALIB_COLUMNS.get(key, []))
+    named = {k for k, _, _ in spec}
+    for r in rows:
+        for k, v in r.items():
+            if k not in named and k not in CALIB_HIDDEN:
+                spec.append((k, k, 1 if num(v) is not None else None))
+                named.add(k)
+    spec = [s for s in spec if any(s[0] in r for r in rows)]
+    constant = []
+    if len(rows) > 1:
+        for s in spec[1:]:
+            values = {json.dumps(r.get(s[0])) for r in rows}
+            if len(values) == 1 and s[0] not in ("status", "sweep", "collision"):
+                constant.append(s)
+    shown = [s for s in spec if s not in constant]
+    body = [[calib_cell(r.get(k), scale) if k in r else "–" for k, _, scale in shown] for r in rows]
+    numeric = {i for i, (_, _, scale) in enumerate(shown) if scale is not None}
+    text = table_html([h for _, h, _ in shown], body, numeric)
+    if constant:
+        same = "; ".join(f"{esc(h)} {plain(calib_cell(rows[0].get(k), scale))}" for k, h, scale in constant)
+        text += f"<p class=\"sub\">In every row: {same}.</p>"
+    return text
 
 
 # ---------------------------------------------------------------- HTML pieces
@@ -1166,10 +1522,9 @@ def campaign_facts(c):
     sizes = c.cells.column("size")
     if np.isfinite(sizes).any():
         facts.append(("cell edge", f"{1e3 * np.nanmedian(sizes):g} mm"))
-    vox = c.rev.column("edge_m") / c.rev.column("edge_voxels") if {"edge_m", "edge_voxels"} <= set(c.rev.header) else []
-    vox = np.asarray(vox)[np.isfinite(vox)] if len(vox) else vox
-    if len(vox):
-        facts.append(("voxel edge (from rev.csv)", f"{1e3 * np.median(vox):.3g} mm"))
+    vox = rev_voxel(c)
+    if vox:
+        facts.append(("voxel edge (from rev.csv)", f"{1e3 * vox:.3g} mm"))
     d50 = d50_of(c)
     if d50:
         facts.append(("D50", f"{1e3 * d50:.3g} mm"))
@@ -1314,21 +1669,6 @@ def hms(seconds):
     return f"{s // 3600}:{s % 3600 // 60:02d}:{s % 60:02d}"
 
 
-def generic_table(rows):
-    keys = []
-    for r in rows:
-        for k in (r if isinstance(r, dict) else {}):
-            if k not in keys:
-                keys.append(k)
-    body = [[fmt(r.get(k)) if isinstance(r, dict) else "–" for k in keys] for r in rows]
-    return table_html([f"{k} ({CALIB_UNITS[k]})" if k in CALIB_UNITS else k for k in keys], body)
-
-
-CALIB_UNITS = {"voxel": "m", "k": "m²", "wall_s": "s", "safety": "Δt/Δt_crit", "tau": "lattice units",
-               "gradient": "lattice units", "energy_error": "–", "peak_ratio": "–", "porosity_error": "–",
-               "euler_error": "–", "sv_error": "–", "k_error": "–"}
-
-
 # ---------------------------------------------------------------- the report
 
 FIGURES = [  # (section, number, file, title, draw)
@@ -1375,19 +1715,42 @@ def figure_html(folder, number, name, title, draw, c, log):
 def calibration_html(c, folder, log):
     cal = c.calibrate
     if cal is None:
-        return not_run("OUT/calibrate.json is absent")
+        return not_run("OUT/calibrate.json is absent (the calibrate stage did not run)")
     if not isinstance(cal, dict) or "unreadable" in cal:
         return not_run(f"OUT/calibrate.json unreadable: {cal.get('unreadable') if isinstance(cal, dict) else 'not an object'}")
-    parts = []
+    camp = campaign_settings(c, cal)
+    choices = cal.get("choices") if isinstance(cal.get("choices"), dict) else {}
+    parts = [campaign_settings_html(c, cal, camp)]
     for key, title, draw in CALIBRATIONS:
         rows = cal.get(key)
         if not isinstance(rows, list) or not rows:
             parts.append(f"<h3>{esc(title)}</h3>" + not_run(f"calibrate.json has no {key} list"))
             continue
         rows = [r for r in rows if isinstance(r, dict)]
-        parts.append(figure_html(folder, None, f"calib_{key}.png", title, lambda _c, d=draw, r=rows: d(r), c, log))
-        parts.append(generic_table(rows))
+        parts.append(figure_html(folder, None, f"calib_{key}.png", title,
+                                 lambda _c, d=draw, r=rows: d(_c, r, cal, camp), c, log))
+        if isinstance(choices.get(key), str) and choices[key]:
+            parts.append(f"<p><b>Campaign's choice.</b> {esc(choices[key])}</p>")
+        parts.append(calib_table(key, rows))
     return "\n".join(parts)
+
+
+def lbm_setting(camp):
+    """'TRT, τ = 1, gradient 1e-05' (the parts known)."""
+    parts = [(camp["collision"] or "").upper(), f"τ = {camp['tau']:.4g}" if camp["tau"] is not None else "",
+             f"gradient {camp['gradient']:.4g}" if camp["gradient"] is not None else ""]
+    return ", ".join(p for p in parts if p) or "unknown"
+
+
+def campaign_settings_html(c, cal, camp):
+    """One line: the settings the campaign ran with (marked in the charts) and the cube the LBM studies solved."""
+    vox = f"{1e3 * camp['voxel']:g} mm" if camp["voxel"] else "unknown"
+    safety = f"{camp['safety']:.3g}" if camp["safety"] is not None else "unknown"
+    given = "calibrate.json's campaign object" if isinstance(cal.get("campaign"), dict) else ""
+    src = "; ".join(x for x in (given, "inferred: " + ", ".join(camp["inferred"]) if camp["inferred"] else "") if x)
+    return (f"<p>The campaign's own settings (dashed purple in the charts): voxel {esc(vox)}, LBM {esc(lbm_setting(camp))}, "
+            f"DEM time-step safety {esc(safety)} <span class=\"sub\">({esc(src or 'source unknown')})</span>. The voxel and LBM studies solve "
+            f"{esc(calib_cell_text(c, cal))}.</p>")
 
 
 def input_notes(c):

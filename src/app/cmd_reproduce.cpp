@@ -86,6 +86,14 @@ Subcommand add_reproduce(CLI::App& root, const GlobalOptions& global) {
         if (set.rfind("campaign.", 0) != 0) s.overrides.push_back(set);
       run_shear(s, global.quiet);
     };
+    r.run_short_shear = [o](const std::filesystem::path& run_dir, const std::vector<std::string>& extra) {
+      ShearOptions s;
+      s.scene = o->scene, s.output = run_dir.string();
+      for (const std::string& set : o->overrides)
+        if (set.rfind("campaign.", 0) != 0) s.overrides.push_back(set);
+      s.overrides.insert(s.overrides.end(), extra.begin(), extra.end());
+      run_shear(s, true);
+    };
     r.run_report = [&global](const std::filesystem::path& out) { make_report(out, global.quiet); };
     r.report_fingerprint = report_generator_fingerprint();
     r.provenance = provenance(o->scene);

@@ -86,7 +86,7 @@ nlohmann::json resolved_scene(const dem::ShearScene& sc, const std::vector<std::
                           {"inertial_number", sc.compaction_inertial_number}, {"quasi_static_rate", c.quasi_static_rate}, {"gain", c.gain},
                           {"max_unbalanced", c.max_unbalanced}, {"max_kinetic_to_elastic", c.max_kinetic_to_elastic},
                           {"stress_tolerance", c.stress_tolerance}, {"measure_every", c.measure_every}, {"max_steps", c.max_steps},
-                          {"hold_steps", c.hold_steps}}},
+                          {"hold_steps", c.hold_steps}, {"fire_max_step", c.fire_max_step}}},
           {"shear", {{"vertical_stress", sh.vertical_stress}, {"inertial_number", sc.inertial_number}, {"shear_rate", sh.shear_rate},
                      {"strain", sc.final_strain}, {"platen_thickness", sh.platen_thickness}, {"snapshot_every", sc.snapshot_every},
                      {"ramp_strain", sh.ramp_strain}, {"servo_gain", sh.servo_gain}, {"integral_fraction", sh.integral_fraction},

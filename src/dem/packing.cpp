@@ -135,12 +135,16 @@ StressError stress_error(const World& w, double target) {
   return e;
 }
 
-/// Each axis' strain rate: proportional to its stress error, capped at the quasi-static rate.
-Vec3 servo_rate(const StressError& e, const CompactionSettings& s) {
+/// Each axis' strain rate: proportional to its stress error beyond `aim` (relative to σ*; zero but
+/// in a restrain), capped at the quasi-static rate.
+Vec3 servo_rate(const StressError& e, const Vec3& aim, const CompactionSettings& s) {
   Vec3 rate;
-  for (int a = 0; a < 3; ++a) rate[a] = std::clamp(s.gain * e.relative[a], -s.quasi_static_rate, s.quasi_static_rate);
+  for (int a = 0; a < 3; ++a) rate[a] = std::clamp(s.gain * (e.relative[a] - aim[a]), -s.quasi_static_rate, s.quasi_static_rate);
   return rate;
 }
+
+/// The largest |error - aim| over the axes.
+double off_aim(const StressError& e, const Vec3& aim) { return (e.relative - aim).cwiseAbs().maxCoeff(); }
 
 }  // namespace
 
@@ -151,27 +155,38 @@ CompactionResult compact_isotropic(World& w, const CompactionSettings& s) {
   // relax: the servo is off while FIRE finds the static equilibrium of the grains in the fixed cell
   // (a fixed energy landscape; a moving cell keeps setting off rearrangements, and near jamming they
   // never die out). A minimum whose stresses have drifted out of the tolerance is strained back by
-  // the servo to within half of it, and relaxed again; a drift beyond 10% brings the servo back at once.
+  // the servo, and relaxed again; a drift beyond 10% brings the servo back at once. Relaxing lowers
+  // the stresses (the grains settle into the pores the servo's compression left), so each restrain
+  // aims past the target by the change the last relaxation showed on that axis (at most 5%): aiming at
+  // the target itself let the next minimum drift out again, 4 to 25 times over on one 2,197-grain
+  // cell depending on the step.
   bool servo = true;
+  Vec3 aim = Vec3::Zero(), relax_start = Vec3::Zero();
   const long every = std::max(1L, s.measure_every);
   bool done = false;
   long held = 0;  // steps the equilibrium tests have held
   const double nominal_dt = w.dt();
-  FireState fire{nominal_dt};
+  // FIRE's step may grow to fire_max_step of the critical (Rayleigh) step, whatever the World's own
+  // step: a cap of a multiple of the World's step put a larger step past stability, where FIRE stalls
+  const FireState fresh{nominal_dt, std::max(1.0, s.fire_max_step * w.critical_step() / nominal_dt)};
+  FireState fire = fresh;
   for (out.steps = 0; out.steps < s.max_steps && !done; ++out.steps) {
     if (out.steps % every == 0) {
       const StressError e = stress_error(w, s.target_mean_stress);
       CompactionSettings::Progress pr{out.steps, "gas", solid_fraction(w), e.sigma.trace() / 3, 0, 0};
       if (phase == Phase::gas && (pr.solid_fraction >= s.quasi_static_from || pr.mean_stress >= 0.5 * s.target_mean_stress)) phase = Phase::approach;
-      if (phase == Phase::approach && e.largest < s.stress_tolerance) phase = Phase::relax, servo = false;
-      if (phase == Phase::relax && servo && e.largest < 0.5 * s.stress_tolerance) servo = false, fire = FireState{nominal_dt};
-      if (phase == Phase::relax && !servo && e.largest > 0.1) servo = true;
+      if (phase == Phase::approach && e.largest < s.stress_tolerance) phase = Phase::relax, servo = false, relax_start = e.relative;
+      if (phase == Phase::relax && servo && off_aim(e, aim) < 0.5 * s.stress_tolerance) servo = false, fire = fresh, relax_start = e.relative;
+      if (phase == Phase::relax && !servo && e.largest > 0.1) servo = true, aim = Vec3::Zero();
       if (phase == Phase::relax && !servo) {
         const Energy en = w.energy();
         pr.unbalanced = unbalanced_force_ratio(w);
         pr.kinetic_to_elastic = en.elastic > 0 ? en.kinetic / en.elastic : 1e300;
         const bool still = pr.unbalanced < s.max_unbalanced && pr.kinetic_to_elastic < s.max_kinetic_to_elastic;
-        if (still && e.largest >= s.stress_tolerance) servo = true, ++out.restrains;  // a minimum, but not at the target
+        if (still && e.largest >= s.stress_tolerance) {  // a minimum, but not at the target
+          servo = true, ++out.restrains;
+          for (int a = 0; a < 3; ++a) aim[a] = std::clamp(relax_start[a] - e.relative[a], -0.05, 0.05);
+        }
         // the tests must keep holding for hold_steps of plain dynamics (no FIRE): a state FIRE has
         // just quenched is not yet known to be static
         held = still && !servo ? held + (held == 0 ? 1 : every) : 0;
@@ -181,7 +196,7 @@ CompactionResult compact_isotropic(World& w, const CompactionSettings& s) {
         held = 0;
         if (phase != Phase::relax) w.set_dt(nominal_dt);
       }
-      const Vec3 rate = phase == Phase::gas ? Vec3::Constant(-s.gas_rate) : phase == Phase::approach || servo ? servo_rate(e, s) : Vec3::Zero();
+      const Vec3 rate = phase == Phase::gas ? Vec3::Constant(-s.gas_rate) : phase == Phase::approach || servo ? servo_rate(e, phase == Phase::relax ? aim : Vec3::Zero(), s) : Vec3::Zero();
       pr.phase = phase == Phase::gas ? "gas" : phase == Phase::approach ? "approach" : servo ? "relax (servo)" : "relax";
       w.set_box_strain_rate(done ? Vec3::Zero() : rate);
       if (s.progress) s.progress(pr);

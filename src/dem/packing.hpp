@@ -32,8 +32,10 @@ Particles sparse_random_packing(const LogNormalPsd& psd, const PeriodicBox& cell
 ///            energy (Cundall's and YADE's stopping tests), both holding over `hold_steps` of plain
 ///            dynamics, with every normal stress within `stress_tolerance` of the target. A relaxed
 ///            state whose stresses have drifted out of it (the network rearranges: near jamming a
-///            frictionless packing creeps) is strained back by the servo to half the tolerance and
-///            relaxed again ("restrains").
+///            frictionless packing creeps) is strained back by the servo and relaxed again
+///            ("restrains"); each axis is strained to within half the tolerance of σ* (1 + c), c
+///            the relative change of its stress over the last relaxation (|c| <= 5%), so that the
+///            next relaxation's drop lands it at the target.
 struct CompactionSettings {
   double target_mean_stress = 416e3;  // σ*, Pa (the paper's)
   double gas_rate = 200;              // 1/s, shrinking rate of the gas phase
@@ -44,6 +46,7 @@ struct CompactionSettings {
   double max_kinetic_to_elastic = 1e-6;
   double stress_tolerance = 0.01;
   long hold_steps = 1000;
+  double fire_max_step = 1.5;  // FIRE's largest step over the critical (Rayleigh) step
   long max_steps = 3000000;
   long measure_every = 10;  // steps between stress evaluations (the rates are held between)
   struct Progress {

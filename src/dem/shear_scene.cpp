@@ -42,7 +42,7 @@ void read_packing(const Reader& rd, const toml::table& t, ShearScene& s) {
 
 void read_compaction(const Reader& rd, const toml::table& t, ShearScene& s) {
   rd.only_keys(t, "compaction", {"mean_stress", "gas_rate", "quasi_static_from", "inertial_number", "gain", "max_unbalanced", "max_kinetic_to_elastic",
-                                 "stress_tolerance", "max_steps", "hold_steps"});
+                                 "stress_tolerance", "max_steps", "hold_steps", "fire_max_step"});
   CompactionSettings& c = s.compaction;
   c.target_mean_stress = positive(rd, t, "mean_stress", c.target_mean_stress);
   c.gas_rate = positive(rd, t, "gas_rate", c.gas_rate);
@@ -55,6 +55,7 @@ void read_compaction(const Reader& rd, const toml::table& t, ShearScene& s) {
   c.stress_tolerance = positive(rd, t, "stress_tolerance", c.stress_tolerance);
   c.max_steps = static_cast<long>(positive(rd, t, "max_steps", static_cast<double>(c.max_steps)));
   c.hold_steps = static_cast<long>(positive(rd, t, "hold_steps", static_cast<double>(c.hold_steps)));
+  c.fire_max_step = positive(rd, t, "fire_max_step", c.fire_max_step);
   // I = γ̇ d √(ρ/p) at the target stress (GDR MiDi 2004)
   c.quasi_static_rate = s.compaction_inertial_number / (s.psd.d50 * std::sqrt(s.material.density / c.target_mean_stress));
 }

@@ -17,7 +17,9 @@
 #include "core/parse.hpp"
 #include "core/seconds_since.hpp"
 #include "lbm/permeability.hpp"
+#include "lbm/vti_writer.hpp"
 #include "openfoam_case/foam_permeability.hpp"
+#include "pipeline/calibrate.hpp"
 #include "pipeline/campaign_progress.hpp"
 #include "pipeline/campaign_settings.hpp"
 #include "pipeline/headline.hpp"
@@ -111,21 +113,39 @@ void stage(Context& c, const std::string& name, const std::string& fingerprint, 
 
 /// Runs `count` jobs through the ledger's cache: job(i) computes, key(i) names its result file;
 /// each is `work` of the progress plan.
-template <class Key, class Job>
-JobCounts cached_jobs(Context& c, const std::string& stage_name, std::size_t count, double work, Key&& key, Job&& job) {
+/// `work` is one number for every job, or work(i) per job.
+template <class Work, class Key, class Job>
+JobCounts cached_jobs(Context& c, const std::string& stage_name, std::size_t count, Work&& work_spec, Key&& key, Job&& job) {
+  const auto work = [&](std::size_t i) {
+    if constexpr (std::is_arithmetic_v<std::decay_t<Work>>)
+      return static_cast<double>(work_spec);
+    else
+      return static_cast<double>(work_spec(i));
+  };
   const std::string& fp = c.fingerprint.at(stage_name);
   std::vector<std::size_t> todo;
   JobCounts n;
+  double reused_work = 0;
   for (std::size_t i = 0; i < count; ++i) {
     if (c.ledger.job(stage_name, key(i), fp))
-      ++n.reused;
+      ++n.reused, reused_work += work(i);
     else
       todo.push_back(i);
   }
   c.progress.begin_stage(stage_name, todo.size());
-  c.progress.reused(work * static_cast<double>(n.reused));
-  run_jobs(todo.size(), c.settings.jobs, [&](std::size_t t) { c.ledger.store_job(stage_name, key(todo[t]), fp, job(todo[t])); },
-           [&](std::size_t, std::size_t) { c.progress.job_done(work); });
+  c.progress.reused(reused_work);
+  std::mutex finished_lock;
+  std::vector<std::size_t> finished;  // todo positions done, in order of completion (the progress callback gets only a count)
+  run_jobs(todo.size(), c.settings.jobs,
+           [&](std::size_t t) {
+             c.ledger.store_job(stage_name, key(todo[t]), fp, job(todo[t]));
+             std::lock_guard<std::mutex> g(finished_lock);
+             finished.push_back(t);
+           },
+           [&](std::size_t done, std::size_t) {
+             std::lock_guard<std::mutex> g(finished_lock);
+             c.progress.job_done(work(todo[finished[done - 1]]));
+           });
   n.run = static_cast<long>(todo.size());
   return n;
 }
@@ -411,17 +431,22 @@ void rev_stage(Context& c, const std::vector<Cell>& cells) {
   const CampaignSettings& s = c.settings;
   std::string text = c.fingerprint.at("voxelize") + fmt::format("\nrev {} {:.17g} {} {:.17g} {} {} {}", s.collision, s.tau, s.boundary, s.tolerance, s.max_steps,
                                                                kAxisName[s.axes.front()], s.rev_points);
+  text += " fields v1";
   for (double r : s.rev_strains) text += fmt::format(" {:.6f}", r);
   const std::vector<Cell> pair = rev_cells(cells);
   const std::size_t n = pair.size() * s.rev_strains.size();
   stage(c, "rev", fingerprint_of(text), {c.request.out / "rev.csv"}, [&] {
     const int axis = s.axes.front();
+    fs::create_directories(c.request.out / "fields");
     const auto cell_of = [&](std::size_t i) -> const Cell& { return pair[i % pair.size()]; };
     const auto strain_of = [&](std::size_t i) { return s.rev_strains[i / pair.size()]; };
     const JobCounts counts = cached_jobs(c, "rev", n, c.work.lbm_cell, [&](std::size_t i) { return perm_key(cell_of(i), strain_of(i), axis); }, [&](std::size_t i) {
       // the solve of the perm stage again, keeping its dissipation field
       const voxel::Image image = voxel::read_metaimage(image_path(c, cell_of(i), strain_of(i)));
       const lbm::PermeabilityResult p = solve_permeability(image, axis, s);
+      if (p.percolating && strain_of(i) == s.rev_strains.back())  // the velocity field of the paper's Fig. 13, for ParaView and the report
+        lbm::write_velocity_vti(c.request.out / "fields" / (perm_key(cell_of(i), strain_of(i), axis) + ".vti"), p.n, image.grid.dx, image.grid.origin,
+                                p.voxel_of_node, p.flow.ux, p.flow.uy, p.flow.uz, p.velocity_scale);
       nlohmann::json curve = nlohmann::json::array();
       if (p.percolating)
         for (const RevPoint& q : rev_curve(p, s.rev_points))
@@ -561,6 +586,57 @@ void crosschecks_stage(Context& c, const std::vector<Cell>& cells) {
   });
 }
 
+/// The calibrate studies' inputs: the middle band cell at the last strain, the campaign's LBM
+/// settings, the shear run's step; `with_grains` reads the snapshot (the progress plan does not).
+CalibrateInputs calibrate_inputs(const Context& c, const std::vector<Cell>& cells, bool with_grains) {
+  const CampaignSettings& s = c.settings;
+  CalibrateInputs in;
+  in.settings = s.calibrate;
+  in.lbm.collision = s.collision, in.lbm.boundary = s.boundary, in.lbm.tau = s.tau, in.lbm.tolerance = s.tolerance, in.lbm.voxel = s.voxel;
+  in.lbm.max_steps = s.max_steps, in.lbm.axis = s.axes.front();
+  const std::vector<Cell> pair = rev_cells(cells);
+  if (!pair.empty()) in.cell_box = cell_box(pair.front());
+  if (!c.request.run_short_shear) in.settings.safeties.clear();
+  in.dem_dir = c.request.out / "jobs" / "calibrate" / "dem_runs";
+  in.run_shear = c.request.run_short_shear;
+  in.scene = c.request.scene;
+  for (const std::string& o : c.request.overrides)
+    if (o.rfind("campaign.", 0) != 0) in.overrides.push_back(o);
+  if (with_grains) {
+    Snapshot snap = read_snapshot(c.run, s.strains.back());
+    in.spheres = std::move(snap.spheres), in.periodic_cell = snap.box;
+    const nlohmann::json summary = read_json(c.run / "summary.json");
+    in.scene_safety = summary.at("dt").get<double>() / summary.at("critical_step").get<double>();
+  }
+  return in;
+}
+
+std::string calibrate_text(const CalibrateInputs& in) {
+  const CalibrateSettings& k = in.settings;
+  std::string text = fmt::format("\ncalibrate v1 {} {:.17g} {} {} {:.17g} {:.17g} {} {:.17g} {:.17g} {:.17g} {:.17g} {}", k.on, k.lbm_size, in.lbm.collision,
+                                 in.lbm.boundary, in.lbm.tau, in.lbm.tolerance, in.lbm.max_steps, in.lbm.voxel, k.dem_size[0], k.dem_size[1], k.dem_size[2],
+                                 k.stability_steps);
+  text += fmt::format(" axis {} strain {:.17g}", in.lbm.axis, k.dem_strain);
+  for (const auto* list : {&k.voxels, &k.taus, &k.gradients, &k.safeties}) {
+    text += " |";
+    for (double v : *list) text += fmt::format(" {:.17g}", v);
+  }
+  return text;
+}
+
+void calibrate_stage(Context& c, const std::vector<Cell>& cells) {
+  const CalibrateInputs plan = calibrate_inputs(c, cells, false);
+  stage(c, "calibrate", fingerprint_of(c.fingerprint.at("band") + calibrate_text(plan)), {c.request.out / "calibrate.json"}, [&] {
+    const CalibrateInputs in = plan.settings.on && !cells.empty() ? calibrate_inputs(c, cells, true) : plan;
+    const std::vector<CalibrateJob> jobs = calibrate_jobs(in);
+    const JobCounts counts = cached_jobs(
+        c, "calibrate", jobs.size(), [&](std::size_t i) { return jobs[i].work; }, [&](std::size_t i) { return jobs[i].key; }, [&](std::size_t i) { return jobs[i].run(); });
+    const nlohmann::json out = calibrate_summary(in, [&](const std::string& key) { return job_result(c, "calibrate", key); });
+    write_file_atomic(c.request.out / "calibrate.json", [&](std::ostream& os) { os << out.dump(1) << "\n"; });
+    return counts;
+  });
+}
+
 void results_stage(Context& c, const std::vector<Cell>& cells) {
   std::string text;
   for (const auto& [name, fp] : c.fingerprint) text += name + " " + fp + "\n";
@@ -583,6 +659,12 @@ void results_stage(Context& c, const std::vector<Cell>& cells) {
     write_file_atomic(c.request.out / "results.json", [&](std::ostream& os) { os << results.dump(1) << "\n"; });
     return JobCounts{1, 0};
   });
+}
+
+double calibrate_work(const CalibrateInputs& in) {
+  double w = 0;
+  for (const CalibrateJob& j : calibrate_jobs(in)) w += j.work;
+  return w;
 }
 
 /// The progress bar's plan: each stage's work in estimated seconds of one core, from the cells'
@@ -610,6 +692,7 @@ void plan_progress(Context& c, const std::vector<Cell>& cells) {
                    {"rev", n_rev * c.work.lbm_cell},
                    {"block", s.block ? n_strains * n_axes * c.work.block : 0.0},
                    {"crosschecks", crosschecks},
+                   {"calibrate", calibrate_work(calibrate_inputs(c, cells, false))},
                    {"results", 0.01},
                    {"report", c.request.run_report ? 15.0 : 0.0}});
 }
@@ -625,7 +708,7 @@ void report_stage(Context& c) {
 }  // namespace
 
 const std::vector<std::string>& campaign_stages() {
-  static const std::vector<std::string> s = {"shear", "band", "voxelize", "morph", "perm", "upscale", "kc", "rev", "block", "crosschecks", "results", "report"};
+  static const std::vector<std::string> s = {"shear", "band", "voxelize", "morph", "perm", "upscale", "kc", "rev", "block", "crosschecks", "calibrate", "results", "report"};
   return s;
 }
 
@@ -651,6 +734,7 @@ nlohmann::json run_campaign(const CampaignRequest& request) {
   rev_stage(c, cells);
   block_stage(c, cells);
   crosschecks_stage(c, cells);
+  calibrate_stage(c, cells);
   results_stage(c, cells);
   report_stage(c);
   nlohmann::json out = fs::exists(request.out / "results.json") ? read_json(request.out / "results.json") : nlohmann::json::object();

@@ -1,6 +1,6 @@
 #pragma once
 // `shearperm reproduce`: the paper's campaign on a shear run, as cached stages (stage_ledger.hpp):
-//   shear → band → voxelize → morph → perm → upscale → kc → rev → block → crosschecks → results → report
+//   shear → band → voxelize → morph → perm → upscale → kc → rev → block → crosschecks → calibrate → results → report
 // shear: the simple shear test (run by the caller: the app owns it); band: the 12 unit cells of
 // RUN/band.json (the paper's Table 1); voxelize: each cell at each campaign strain, seed fill at
 // the campaign voxel; morph: porosity, percolating porosity, Euler 6/26, surface / pore volume;
@@ -8,7 +8,8 @@
 // beside its averages; kc: Kozeny-Carman over all cells and strains; rev: the normalized dissipation
 // of growing sub-cubes of a band and a host cell (Fig. 11); block: a direct LBM solve of the whole
 // band block against its FEM upscaling and the means; crosschecks: OpenVDB, CGAL and OpenFOAM on a
-// subset of the cells; results: the headline numbers
+// subset of the cells; calibrate: speed against accuracy and stability on the campaign's own grains
+// (calibrate.hpp); results: the headline numbers
 // beside the paper's, each with its tolerance; report: OUT/report/index.html (run by the caller).
 #include <filesystem>
 #include <functional>
@@ -31,6 +32,9 @@ struct CampaignRequest {
   /// Runs the shear test of `scene` with `overrides` into `run_dir`, continuing from its checkpoint
   /// when `resume` (it writes summary.json, band.json and the snapshots last).
   std::function<void(const std::filesystem::path& run_dir, bool resume)> run_shear;
+  /// Runs the scene's shear with `extra` overrides after the request's into `run_dir`, quietly and
+  /// from the start: the calibrate stage's short shears (none: that study is left out).
+  std::function<void(const std::filesystem::path& run_dir, const std::vector<std::string>& extra)> run_short_shear;
   /// Makes OUT/report/ from OUT/'s files (the app runs report/generate.py); none: no report stage.
   std::function<void(const std::filesystem::path& out)> run_report;
   std::string report_fingerprint;  // of the report generator: a changed one remakes the report

@@ -52,6 +52,38 @@ void check_strains(const Reader& rd, const toml::table& root, const toml::table&
   }
 }
 
+/// A list of numbers each of which `ok` accepts; `what` says what they must be.
+std::vector<double> checked_list(const Reader& rd, const toml::table& t, const std::string& key, std::vector<double> fallback, bool (*ok)(double),
+                                 const std::string& what) {
+  std::vector<double> v = number_list(rd, t, key, std::move(fallback));
+  for (double x : v)
+    if (!ok(x)) rd.fail(*t.get(key), "'" + key + "' must hold " + what);
+  return v;
+}
+
+void read_calibrate(const Reader& rd, const toml::table& t, CampaignSettings& c) {
+  CalibrateSettings& k = c.calibrate;
+  k.on = rd.flag(t, "calibrate").value_or(k.on);
+  k.voxels = checked_list(rd, t, "calibrate_voxels", k.voxels, [](double x) { return x > 0; }, "positive voxel edges (m)");
+  if (k.on && std::none_of(k.voxels.begin(), k.voxels.end(), [&](double x) { return std::abs(x / c.voxel - 1) < 1e-9; }))
+    rd.fail(t.get("calibrate_voxels") ? *t.get("calibrate_voxels") : static_cast<const toml::node&>(t), "the campaign voxel is not among calibrate_voxels",
+            "add campaign.voxel to calibrate_voxels: the charts must show the setting the campaign used");
+  k.lbm_size = rd.number(t, "calibrate_lbm_size").value_or(k.lbm_size);
+  if (!(k.lbm_size > 0)) rd.fail(*t.get("calibrate_lbm_size"), "'calibrate_lbm_size' must be a positive length (m)");
+  k.taus = checked_list(rd, t, "calibrate_taus", k.taus, [](double x) { return x > 0.5; }, "relaxation times above 0.5");
+  k.gradients = checked_list(rd, t, "calibrate_gradients", k.gradients, [](double x) { return x > 0; }, "positive pressure gradients (lattice units)");
+  const double steps = rd.number(t, "calibrate_stability_steps").value_or(static_cast<double>(k.stability_steps));
+  if (!(steps >= 1) || steps != std::floor(steps)) rd.fail(*t.get("calibrate_stability_steps"), "'calibrate_stability_steps' must be a whole number >= 1");
+  k.stability_steps = static_cast<long>(steps);
+  k.safeties = checked_list(rd, t, "calibrate_safeties", k.safeties, [](double x) { return x > 0 && x <= 1; }, "time-step safety factors in (0, 1]");
+  const std::vector<double> size = checked_list(rd, t, "calibrate_dem_size", {k.dem_size[0], k.dem_size[1], k.dem_size[2]}, [](double x) { return x > 0; },
+                                                "three positive lengths (m)");
+  if (size.size() != 3) rd.fail(*t.get("calibrate_dem_size"), "'calibrate_dem_size' must hold three lengths x, y, z (m)");
+  k.dem_size = {size[0], size[1], size[2]};
+  k.dem_strain = rd.number(t, "calibrate_dem_strain").value_or(k.dem_strain);
+  if (!(k.dem_strain > 0 && k.dem_strain <= 1)) rd.fail(*t.get("calibrate_dem_strain"), "'calibrate_dem_strain' must be a strain in (0, 1]");
+}
+
 }  // namespace
 
 CampaignSettings load_campaign_settings(const std::filesystem::path& scene, const std::vector<std::string>& overrides) {
@@ -62,7 +94,9 @@ CampaignSettings load_campaign_settings(const std::filesystem::path& scene, cons
   const toml::table empty;
   if (node && !node->as_table()) rd.fail(*node, "'campaign' must be a [campaign] table");
   const toml::table& t = node ? *node->as_table() : empty;
-  rd.only_keys(t, "campaign", {"strains", "voxel", "axes", "collision", "tau", "boundary", "tolerance", "max_steps", "refine", "kc_space", "jobs", "rev_strains", "rev_points", "block", "crosschecks"});
+  rd.only_keys(t, "campaign", {"strains", "voxel", "axes", "collision", "tau", "boundary", "tolerance", "max_steps", "refine", "kc_space", "jobs", "rev_strains", "rev_points", "block", "crosschecks",
+                               "calibrate", "calibrate_voxels", "calibrate_lbm_size", "calibrate_taus", "calibrate_gradients", "calibrate_stability_steps",
+                               "calibrate_safeties", "calibrate_dem_size", "calibrate_dem_strain"});
   c.strains = number_list(rd, t, "strains", c.strains);
   check_strains(rd, root, t, c.strains);
   c.voxel = rd.number(t, "voxel").value_or(c.voxel);
@@ -107,6 +141,7 @@ CampaignSettings load_campaign_settings(const std::filesystem::path& scene, cons
       c.crosschecks.push_back(*v);
     }
   }
+  read_calibrate(rd, t, c);
   return c;
 }
 

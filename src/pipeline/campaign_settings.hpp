@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "pipeline/calibrate.hpp"
+
 namespace shearperm::pipeline {
 
 struct CampaignSettings {
@@ -23,6 +25,7 @@ struct CampaignSettings {
   int rev_points = 8;               // sub-cubes per REV curve
   bool block = true;                // direct LBM solve of the whole band block at each strain and axis
   std::vector<std::string> crosschecks{"openvdb", "cgal", "openfoam"};  // external codes on a subset of cells
+  CalibrateSettings calibrate;      // the calibrate stage's studies (calibrate, calibrate_* keys)
 };
 
 /// Reads [campaign] from `scene` with `--set campaign.key=value` overrides; a scene without the

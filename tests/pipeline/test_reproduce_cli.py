@@ -140,8 +140,8 @@ if res.returncode != 0 or set(stages(res).values()) != {"skipped"} or job_files(
 changed = os.path.join(work, "changed")
 shutil.copytree(out, changed)
 res = run("reproduce", scene, "-o", changed, "--set", "campaign.tolerance=2e-5")
-expected = {"shear": "skipped", "band": "skipped", "voxelize": "skipped", "morph": "skipped", "perm": "run", "upscale": "run", "kc": "run", "rev": "run", "block": "run", "crosschecks": "run", "results": "run",
-            "report": "run"}
+expected = {"shear": "skipped", "band": "skipped", "voxelize": "skipped", "morph": "skipped", "perm": "run", "upscale": "run", "kc": "run", "rev": "run", "block": "run", "crosschecks": "run",
+            "calibrate": "run", "results": "run", "report": "run"}
 if res.returncode != 0 or stages(res) != expected:
     failures.append(f"changed perm tolerance: {stages(res) if res.returncode == 0 else res.stderr}")
 
