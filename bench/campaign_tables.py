@@ -14,7 +14,7 @@ import math
 import os
 import sys
 
-STAGES = ["shear", "band", "voxelize", "morph", "perm", "upscale", "kc", "rev", "block", "crosschecks", "results", "report"]
+STAGES = ["shear", "band", "voxelize", "morph", "perm", "upscale", "kc", "rev", "block", "crosschecks", "calibrate", "results", "report"]
 JOB_TIMED = {"perm": "perm", "block": "block"}  # stages whose job files carry the solve's wall_s
 
 

@@ -12,13 +12,16 @@ the largest safety that stays within is the one the table recommends.
 
 Usage: /usr/bin/python3 bench/timestep_study.py BUILD SCENE [--safety 0.15,0.3,0.45,0.6,0.8]
        [--threads 1] [--jobs 2] [--out bench-out/timestep] [--csv FILE]
-Runs are cached in OUT/<scene>/safety_<s>/ (a run with summary.json or a recorded failure is not
+--same-packing: the compaction runs once, at the smallest safety, and every safety shears that
+packing (OUT/<scene>_same_packing/): the step's effect on the shear without the scatter between
+compacted states. Runs are cached in OUT/<scene>/safety_<s>/ (a run with summary.json or a recorded failure is not
 run again); prints a Markdown table and writes OUT/<scene>/timestep.csv."""
 import argparse
 import concurrent.futures
 import csv
 import json
 import os
+import shutil
 import subprocess
 import sys
 
@@ -29,10 +32,12 @@ ap.add_argument("--safety", default="0.15,0.3,0.45,0.6,0.8")
 ap.add_argument("--threads", default="1")
 ap.add_argument("--jobs", type=int, default=2)
 ap.add_argument("--out", default="bench-out/timestep")
+ap.add_argument("--same-packing", action="store_true",
+                help="compact once at the smallest safety and shear that packing at every safety (the step's effect on the shear alone)")
 args = ap.parse_args()
 binary = os.path.join(args.build, "bin", "shearperm")
 scene_name = os.path.splitext(os.path.basename(args.scene))[0]
-root = os.path.join(args.out, scene_name)
+root = os.path.join(args.out, scene_name + ("_same_packing" if args.same_packing else ""))
 os.makedirs(root, exist_ok=True)
 safeties = [float(s) for s in args.safety.split(",") if s]
 
@@ -43,6 +48,11 @@ def run(safety):
     if os.path.exists(os.path.join(out, "summary.json")) or os.path.exists(failure):
         return out
     cmd = [binary, "--quiet", "shear", args.scene, "-o", out, "--set", f"run.safety={safety:g}"]
+    if args.same_packing:  # the shared compaction, continued by --resume (cmd_shear: a finished compaction is reused)
+        os.makedirs(out, exist_ok=True)
+        for name in ("compaction.json", "packing.csv", "sparse.csv", "scene.json"):
+            shutil.copy(os.path.join(shared, name), out)
+        cmd.append("--resume")
     print("running", " ".join(cmd), file=sys.stderr, flush=True)
     res = subprocess.run(cmd, capture_output=True, text=True, env=dict(os.environ, OMP_NUM_THREADS=args.threads))
     if res.returncode != 0:
@@ -90,6 +100,13 @@ def measure(safety, out):
     return row
 
 
+shared = os.path.join(root, "packing")
+if args.same_packing and not os.path.exists(os.path.join(shared, "compaction.json")):
+    cmd = [binary, "--quiet", "shear", args.scene, "-o", shared, "--compaction-only", "--set", f"run.safety={min(safeties):g}"]
+    print("running", " ".join(cmd), file=sys.stderr, flush=True)
+    res = subprocess.run(cmd, capture_output=True, text=True, env=dict(os.environ, OMP_NUM_THREADS=args.threads))
+    if res.returncode != 0:
+        sys.exit(f"compaction: {res.stderr.strip()}")
 with concurrent.futures.ThreadPoolExecutor(max_workers=args.jobs) as pool:
     outs = list(pool.map(run, safeties))
 rows = [measure(s, o) for s, o in zip(safeties, outs)]

@@ -86,7 +86,8 @@ nlohmann::json resolved_scene(const dem::ShearScene& sc, const std::vector<std::
                           {"inertial_number", sc.compaction_inertial_number}, {"quasi_static_rate", c.quasi_static_rate}, {"gain", c.gain},
                           {"max_unbalanced", c.max_unbalanced}, {"max_kinetic_to_elastic", c.max_kinetic_to_elastic},
                           {"stress_tolerance", c.stress_tolerance}, {"measure_every", c.measure_every}, {"max_steps", c.max_steps},
-                          {"hold_steps", c.hold_steps}, {"fire_max_step", c.fire_max_step}}},
+                          {"hold_steps", c.hold_steps}, {"fire_max_step", c.fire_max_step},
+                          {"relax_gain", c.relax_gain}, {"early_restrain", c.early_restrain}}},
           {"shear", {{"vertical_stress", sh.vertical_stress}, {"inertial_number", sc.inertial_number}, {"shear_rate", sh.shear_rate},
                      {"strain", sc.final_strain}, {"platen_thickness", sh.platen_thickness}, {"snapshot_every", sc.snapshot_every},
                      {"ramp_strain", sh.ramp_strain}, {"servo_gain", sh.servo_gain}, {"integral_fraction", sh.integral_fraction},
@@ -224,9 +225,16 @@ nlohmann::json run_shear(const ShearOptions& opt, bool quiet) {
   const std::uint64_t print = run_fingerprint(opt.scene, opt.overrides, omp_get_max_threads());
   const fs::path checkpoint = run / "checkpoint.bin", history_path = run / "history.csv";
   const bool resuming = opt.resume && fs::exists(checkpoint);
+  // a run stopped after its compaction (or --compaction-only) continues from RUN/packing.csv, which
+  // is what the shear reads in an uninterrupted run too
+  const bool compacted = opt.resume && !resuming && !opt.compaction_only && fs::exists(run / "compaction.json") && fs::exists(run / "packing.csv");
 
   nlohmann::json compaction;
-  if (!resuming) {
+  if (compacted) {
+    std::ifstream in(run / "compaction.json");
+    compaction = nlohmann::json::parse(in, nullptr, false);
+    if (!compaction.is_object()) throw InputError((run / "compaction.json").string(), 0, "unreadable", "delete the run directory to start afresh");
+  } else if (!resuming) {
     try {
       compaction = compact(sc, opt.overrides, run, progress);
     } catch (const std::invalid_argument& e) {
@@ -347,7 +355,7 @@ Subcommand add_shear(CLI::App& root, const GlobalOptions& global) {
   cmd->add_option("-o,--output", opt->output, "run directory RUN/")->required();
   cmd->add_option("--set", opt->overrides, "override a scene key, e.g. --set shear.strain=0.1");
   cmd->add_flag("--compaction-only", opt->compaction_only, "stop after the compaction (RUN/sparse.csv, scene.json, compaction.json, packing.csv)");
-  cmd->add_flag("--resume", opt->resume, "continue from RUN/checkpoint.bin (same scene, --set and threads): the same history as an uninterrupted run");
+  cmd->add_flag("--resume", opt->resume, "continue from RUN/checkpoint.bin (same scene, --set and threads): the same history as an uninterrupted run; without a checkpoint, shear RUN/packing.csv of a finished compaction");
   return {cmd, [opt, &global] { emit_json(run_shear(*opt, global.quiet), ""); }};
 }
 

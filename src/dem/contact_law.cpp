@@ -19,6 +19,20 @@ Vec3 into_tangent_plane(const Vec3& f, const Vec3& n) {
   return p2 > 0 ? Vec3(projected * std::sqrt(size2 / p2)) : Vec3::Zero();
 }
 
+/// A frictionless contact: Coulomb's limit μN = 0 holds the tangential force (elastic and viscous)
+/// at zero, so the contact always slides and stores no tangential energy; the same numbers as the
+/// full law with μ = 0, without computing a tangential trial it would discard.
+ContactForce frictionless(const ContactInputs& in, const HertzNormal& hertz, const Damping& normal_visc, ContactState& st) {
+  st.sliding = true, st.tangential_force = Vec3::Zero(), st.tangential_energy = 0;
+  ContactForce out;
+  out.on_i = -hertz.force * in.geometry.normal + normal_visc.normal_force;
+  out.friction_work = 0;
+  out.viscous_work = -normal_visc.normal_force.dot(in.relative_velocity) * in.dt;
+  st.normal_force = hertz.force - normal_visc.normal_force.dot(in.geometry.normal);
+  out.elastic_energy = hertz.energy;
+  return out;
+}
+
 }  // namespace
 
 ContactForce contact_force(const ContactInputs& in, ContactState& st, ThorntonRandallState* tr) {
@@ -34,6 +48,8 @@ ContactForce contact_force(const ContactInputs& in, ContactState& st, ThorntonRa
   // (elastic + viscous, not below zero), so the friction impulse is μ times the normal impulse
   const Damping normal_visc = contact_damping(c, v_normal, Vec3::Zero(), false, in.damping);
   const double normal_total = std::max(0.0, hertz.force - normal_visc.normal_force.dot(n));
+
+  if (in.pair.friction == 0) return frictionless(in, hertz, normal_visc, st);  // the compaction's contacts
 
   // tangential: elastic trial by the chosen law, its dashpot, then Coulomb's limit on the two together
   // (a dashpot force alone may not exceed μN either; LIGGGHTS does the same)

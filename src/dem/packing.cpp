@@ -53,19 +53,25 @@ Particles sparse_random_packing(const LogNormalPsd& psd, const PeriodicBox& cell
   return p;
 }
 
-Eigen::Matrix3d world_stress(const World& w) {
+Eigen::Matrix3d world_stress(const World& w) { return world_stress(w, w.contacts()); }
+
+Eigen::Matrix3d world_stress(const World& w, const std::vector<World::Contact>& contacts) {
   std::vector<BranchForce> forces;
-  for (const World::Contact& c : w.contacts()) forces.push_back({c.branch, c.force_on_j});
+  forces.reserve(contacts.size());
+  for (const World::Contact& c : contacts) forces.push_back({c.branch, c.force_on_j});
   const PeriodicBox& b = w.box();
   return contact_stress(forces, b.length(0) * b.length(1) * b.length(2));
 }
 
-double unbalanced_force_ratio(const World& w) {
+double unbalanced_force_ratio(const World& w) { return unbalanced_force_ratio(w, w.contacts()); }
+
+double unbalanced_force_ratio(const World& w, const std::vector<World::Contact>& contacts) {
   const Particles& p = w.particles();
   std::vector<Vec3> resultants, contact_forces;
   for (std::size_t i = 0; i < p.size(); ++i)
     if (p.motion[i] == Motion::free && p.body[i] < 0) resultants.push_back(p.force[i]);
-  for (const World::Contact& c : w.contacts()) contact_forces.push_back(c.force_on_j);
+  contact_forces.reserve(contacts.size());
+  for (const World::Contact& c : contacts) contact_forces.push_back(c.force_on_j);
   return unbalanced_force_ratio(resultants, contact_forces);
 }
 
@@ -99,14 +105,20 @@ void check(const World& w, const CompactionSettings& s) {
 void fire_step(World& w, FireState& state) {
   Particles& p = w.particles();
   const double kinetic_before = w.energy().kinetic;
-  double power = 0, vv = 0, ff = 0;
   const auto free = [&p](std::size_t i) { return p.motion[i] == Motion::free && p.body[i] < 0; };
-  for (std::size_t i = 0; i < p.size(); ++i)
-    if (free(i)) power += p.force[i].dot(p.velocity[i]), vv += p.velocity[i].squaredNorm(), ff += p.force[i].squaredNorm();
+  // over the threads, each sum in a fixed order (ordered_sum): the same bits for a thread count
+  const bool parallel = p.size() >= 2048;
+  const double power = ordered_sum(p.size(), parallel, [&](std::size_t i) { return free(i) ? p.force[i].dot(p.velocity[i]) : 0.0; });
+  const double vv = ordered_sum(p.size(), parallel, [&](std::size_t i) { return free(i) ? p.velocity[i].squaredNorm() : 0.0; });
+  const double ff = ordered_sum(p.size(), parallel, [&](std::size_t i) { return free(i) ? p.force[i].squaredNorm() : 0.0; });
   if (power > 0 && ff > 0) {
     const double mix = state.alpha * std::sqrt(vv / ff);
-    for (std::size_t i = 0; i < p.size(); ++i)
+    const auto n = static_cast<std::int64_t>(p.size());
+#pragma omp parallel for schedule(static) if (parallel)
+    for (std::int64_t ii = 0; ii < n; ++ii) {
+      const auto i = static_cast<std::size_t>(ii);
       if (free(i)) p.velocity[i] = (1 - state.alpha) * p.velocity[i] + mix * p.force[i];
+    }
     if (++state.downhill_steps > 5) {
       w.set_dt(std::min(1.1 * w.dt(), state.max_dt_factor * state.nominal_dt));
       state.alpha *= 0.99;
@@ -128,18 +140,18 @@ struct StressError {
   double largest = 0;            // max_a |relative_a|
 };
 
-StressError stress_error(const World& w, double target) {
+StressError stress_error(const World& w, const std::vector<World::Contact>& contacts, double target) {
   StressError e;
-  e.sigma = world_stress(w);
+  e.sigma = world_stress(w, contacts);
   for (int a = 0; a < 3; ++a) e.relative[a] = (e.sigma(a, a) - target) / target, e.largest = std::max(e.largest, std::abs(e.relative[a]));
   return e;
 }
 
 /// Each axis' strain rate: proportional to its stress error beyond `aim` (relative to σ*; zero but
 /// in a restrain), capped at the quasi-static rate.
-Vec3 servo_rate(const StressError& e, const Vec3& aim, const CompactionSettings& s) {
+Vec3 servo_rate(const StressError& e, const Vec3& aim, double gain, const CompactionSettings& s) {
   Vec3 rate;
-  for (int a = 0; a < 3; ++a) rate[a] = std::clamp(s.gain * (e.relative[a] - aim[a]), -s.quasi_static_rate, s.quasi_static_rate);
+  for (int a = 0; a < 3; ++a) rate[a] = std::clamp(gain * (e.relative[a] - aim[a]), -s.quasi_static_rate, s.quasi_static_rate);
   return rate;
 }
 
@@ -172,7 +184,8 @@ CompactionResult compact_isotropic(World& w, const CompactionSettings& s) {
   FireState fire = fresh;
   for (out.steps = 0; out.steps < s.max_steps && !done; ++out.steps) {
     if (out.steps % every == 0) {
-      const StressError e = stress_error(w, s.target_mean_stress);
+      const std::vector<World::Contact> contacts = w.contacts();  // once per evaluation: the stress and the unbalanced force
+      const StressError e = stress_error(w, contacts, s.target_mean_stress);
       CompactionSettings::Progress pr{out.steps, "gas", solid_fraction(w), e.sigma.trace() / 3, 0, 0};
       if (phase == Phase::gas && (pr.solid_fraction >= s.quasi_static_from || pr.mean_stress >= 0.5 * s.target_mean_stress)) phase = Phase::approach;
       if (phase == Phase::approach && e.largest < s.stress_tolerance) phase = Phase::relax, servo = false, relax_start = e.relative;
@@ -180,10 +193,15 @@ CompactionResult compact_isotropic(World& w, const CompactionSettings& s) {
       if (phase == Phase::relax && !servo && e.largest > 0.1) servo = true, aim = Vec3::Zero();
       if (phase == Phase::relax && !servo) {
         const Energy en = w.energy();
-        pr.unbalanced = unbalanced_force_ratio(w);
+        pr.unbalanced = unbalanced_force_ratio(w, contacts);
         pr.kinetic_to_elastic = en.elastic > 0 ? en.kinetic / en.elastic : 1e300;
         const bool still = pr.unbalanced < s.max_unbalanced && pr.kinetic_to_elastic < s.max_kinetic_to_elastic;
-        if (still && e.largest >= s.stress_tolerance) {  // a minimum, but not at the target
+        // a relaxation whose stresses are out of the tolerance when it is nearly still (within
+        // early_restrain of the unbalanced-force limit, its square of the kinetic one) will not end
+        // at the target: restrain it then rather than relaxing it fully first
+        const double f = s.early_restrain;
+        const bool nearly_still = pr.unbalanced < f * s.max_unbalanced && pr.kinetic_to_elastic < f * f * s.max_kinetic_to_elastic;
+        if ((still || nearly_still) && e.largest >= s.stress_tolerance) {  // a minimum, or nearly, but not at the target
           servo = true, ++out.restrains;
           for (int a = 0; a < 3; ++a) aim[a] = std::clamp(relax_start[a] - e.relative[a], -0.05, 0.05);
         }
@@ -196,7 +214,12 @@ CompactionResult compact_isotropic(World& w, const CompactionSettings& s) {
         held = 0;
         if (phase != Phase::relax) w.set_dt(nominal_dt);
       }
-      const Vec3 rate = phase == Phase::gas ? Vec3::Constant(-s.gas_rate) : phase == Phase::approach || servo ? servo_rate(e, phase == Phase::relax ? aim : Vec3::Zero(), s) : Vec3::Zero();
+      // while FIRE relaxes, a gentle servo (relax_gain) may follow the creep of the stresses
+      const bool creep_servo = phase == Phase::relax && !servo && held == 0 && s.relax_gain > 0;
+      const Vec3 rate = phase == Phase::gas                 ? Vec3::Constant(-s.gas_rate)
+                        : phase == Phase::approach || servo ? servo_rate(e, phase == Phase::relax ? aim : Vec3::Zero(), s.gain, s)
+                        : creep_servo                       ? servo_rate(e, Vec3::Zero(), s.relax_gain, s)
+                                                            : Vec3::Zero();
       pr.phase = phase == Phase::gas ? "gas" : phase == Phase::approach ? "approach" : servo ? "relax (servo)" : "relax";
       w.set_box_strain_rate(done ? Vec3::Zero() : rate);
       if (s.progress) s.progress(pr);

@@ -47,6 +47,8 @@ struct CompactionSettings {
   double stress_tolerance = 0.01;
   long hold_steps = 1000;
   double fire_max_step = 1.5;  // FIRE's largest step over the critical (Rayleigh) step
+  double relax_gain = 0;       // 1/s: a servo of this gain follows the stresses while FIRE relaxes (0: fixed cell)
+  double early_restrain = 1;   // restrain when within this factor of the stillness limits (1: only at a minimum)
   long max_steps = 3000000;
   long measure_every = 10;  // steps between stress evaluations (the rates are held between)
   struct Progress {
@@ -73,10 +75,12 @@ struct CompactionResult {
 
 /// Mean stress of Eq. 3 over the World's grain contacts (compression positive), Pa.
 Eigen::Matrix3d world_stress(const World& w);
+Eigen::Matrix3d world_stress(const World& w, const std::vector<World::Contact>& contacts);  // of these contacts of w
 
 /// Unbalanced force ratio, kinetic / elastic energy and the contact network of a World now (the
 /// free grains' resultants; rigid bodies' members and fixed grains are left out).
 double unbalanced_force_ratio(const World& w);
+double unbalanced_force_ratio(const World& w, const std::vector<World::Contact>& contacts);
 ContactNetwork contact_network(const World& w);
 
 /// FIRE's state between steps (Bitzek et al. 2006, PRL 97:170201, with their parameters N_min = 5,

@@ -42,7 +42,7 @@ void read_packing(const Reader& rd, const toml::table& t, ShearScene& s) {
 
 void read_compaction(const Reader& rd, const toml::table& t, ShearScene& s) {
   rd.only_keys(t, "compaction", {"mean_stress", "gas_rate", "quasi_static_from", "inertial_number", "gain", "max_unbalanced", "max_kinetic_to_elastic",
-                                 "stress_tolerance", "max_steps", "hold_steps", "fire_max_step"});
+                                 "stress_tolerance", "max_steps", "hold_steps", "fire_max_step", "relax_gain", "early_restrain"});
   CompactionSettings& c = s.compaction;
   c.target_mean_stress = positive(rd, t, "mean_stress", c.target_mean_stress);
   c.gas_rate = positive(rd, t, "gas_rate", c.gas_rate);
@@ -56,6 +56,10 @@ void read_compaction(const Reader& rd, const toml::table& t, ShearScene& s) {
   c.max_steps = static_cast<long>(positive(rd, t, "max_steps", static_cast<double>(c.max_steps)));
   c.hold_steps = static_cast<long>(positive(rd, t, "hold_steps", static_cast<double>(c.hold_steps)));
   c.fire_max_step = positive(rd, t, "fire_max_step", c.fire_max_step);
+  c.early_restrain = positive(rd, t, "early_restrain", c.early_restrain);
+  if (c.early_restrain < 1) rd.fail(*t.get("early_restrain"), "early_restrain must be >= 1 (1: restrain only at a minimum)");
+  c.relax_gain = rd.number(t, "relax_gain").value_or(c.relax_gain);
+  if (!(c.relax_gain >= 0)) rd.fail(*t.get("relax_gain"), "relax_gain must be >= 0 (0: the cell is fixed while the grains relax)");
   // I = γ̇ d √(ρ/p) at the target stress (GDR MiDi 2004)
   c.quasi_static_rate = s.compaction_inertial_number / (s.psd.d50 * std::sqrt(s.material.density / c.target_mean_stress));
 }

@@ -227,6 +227,7 @@ void release(ContactState& st, ThorntonRandallState* tr) {
 
 }  // namespace
 
+
 void World::compute_forces(double ds_dt) {
   const std::size_t n = p_.size();
   const int threads = omp_get_max_threads();
@@ -388,10 +389,9 @@ void World::deform_box() {
   if (box_rate_.isZero()) return;
   const Vec3 factor = Vec3::Ones() + dt_ * box_rate_;
   // the work the moving faces do on the contacts: -Σ F_j·Δl, Δl the affine change of each branch
-  double work = 0;
-  for (std::size_t k = 0; k < pairs_.size(); ++k) {
+  const double work = ordered_sum(pairs_.size(), parallel_worthwhile(), [&](std::size_t k) {
     const ContactState& st = pair_state_[k];
-    if (!st.touching) continue;
+    if (!st.touching) return 0.0;
     const auto i = static_cast<std::size_t>(pairs_[k].i), j = static_cast<std::size_t>(pairs_[k].j);
     const Vec3 l = box_.minimum_image_wrapped(p_.position[j] - p_.position[i]);
     // the elastic force only: the dashpots act on the grains' own (non-affine) motion
@@ -399,11 +399,16 @@ void World::deform_box() {
     const HertzNormal h = hertz_normal(overlap, 2 * reduced(p_.radius[i], p_.radius[j]),
                                        mixed_[static_cast<std::size_t>(p_.material[i])][static_cast<std::size_t>(p_.material[j])].e_star);
     const Vec3 force_on_j = h.force * l.normalized() - st.tangential_force;
-    work -= force_on_j.dot(l.cwiseProduct(factor - Vec3::Ones()));
-  }
+    return -force_on_j.dot(l.cwiseProduct(factor - Vec3::Ones()));
+  });
   energy_.external_work += work;
-  for (std::size_t i = 0; i < p_.size(); ++i)
-    for (int a = 0; a < 3; ++a) p_.position[i][a] = box_.lo[a] + (p_.position[i][a] - box_.lo[a]) * factor[a];
+  const auto n = static_cast<std::int64_t>(p_.size());
+#pragma omp parallel for schedule(static) if (parallel_worthwhile())
+  for (std::int64_t ii = 0; ii < n; ++ii)
+    for (int a = 0; a < 3; ++a) {
+      auto& x = p_.position[static_cast<std::size_t>(ii)][a];
+      x = box_.lo[a] + (x - box_.lo[a]) * factor[a];
+    }
   for (int a = 0; a < 3; ++a) box_.hi[a] = box_.lo[a] + box_.length(a) * factor[a];
 }
 
@@ -444,11 +449,10 @@ Vec3 World::synchronized_angular_velocity(std::size_t i) const {
 
 Energy World::energy() const {
   Energy e = energy_;
-  e.kinetic = 0;
-  for (std::size_t i = 0; i < p_.size(); ++i) {
-    if (p_.motion[i] == Motion::fixed) continue;
-    e.kinetic += 0.5 * p_.mass[i] * synchronized_velocity(i).squaredNorm() + 0.5 * p_.inertia[i] * synchronized_angular_velocity(i).squaredNorm();
-  }
+  e.kinetic = ordered_sum(p_.size(), parallel_worthwhile(), [this](std::size_t i) {
+    if (p_.motion[i] == Motion::fixed) return 0.0;
+    return 0.5 * p_.mass[i] * synchronized_velocity(i).squaredNorm() + 0.5 * p_.inertia[i] * synchronized_angular_velocity(i).squaredNorm();
+  });
   return e;
 }
 

@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include <omp.h>
+
 #include "dem/contact_law.hpp"
 #include "dem/material.hpp"
 #include "core/neighbor_pairs.hpp"
@@ -90,6 +92,24 @@ struct ContactRecord {
 /// The Rayleigh-wave critical step of the smallest sphere (Thornton & Randall 1988; Li et al. 2005):
 /// π R √(ρ/G) / (0.1631 ν + 0.8766), minimum over the particles' materials.
 double rayleigh_step(const Particles& p, const std::vector<Material>& materials);
+
+/// Σ term(i) for i < n, over OpenMP threads when `parallel`, the threads' partial sums added in
+/// thread order: the same bits for the same thread count.
+template <class Term>
+double ordered_sum(std::size_t n, bool parallel, const Term& term) {
+  const int threads = parallel ? omp_get_max_threads() : 1;
+  std::vector<double> part(static_cast<std::size_t>(threads), 0.0);
+#pragma omp parallel num_threads(threads) if (threads > 1)
+  {
+    double sum = 0;
+#pragma omp for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) sum += term(i);
+    part[static_cast<std::size_t>(omp_get_thread_num())] = sum;
+  }
+  double total = 0;
+  for (double v : part) total += v;
+  return total;
+}
 
 class World {
  public:

@@ -218,6 +218,55 @@ nlohmann::json dem_rows(const CalibrateInputs& in, const std::function<nlohmann:
   return rows;
 }
 
+/// The τ range over which each collision's k stays within 1% of the campaign's own solve, and what
+/// failed: a run "converged" by the k-change test at a small τ may have stopped early (its flow
+/// develops over ~L²/ν steps), which the error column then shows.
+std::string lbm_stability_choice(const CalibrateInputs& in, const nlohmann::json& rows) {
+  std::string text = fmt::format("The campaign runs {} at τ = {:g} and a pressure gradient of {:g} (lattice units); errors are against its own solve of the cube.",
+                                 in.lbm.collision == "trt" ? "TRT" : "BGK", in.lbm.tau, in.lbm.gradient);
+  for (const char* collision : {"trt", "bgk"}) {
+    std::vector<double> within;
+    for (const auto& r : rows)
+      if (r.value("collision", "") == collision && r.value("sweep", "") == "tau" && r.value("status", "") != "diverged" && r.contains("k_error") &&
+          std::abs(r["k_error"].get<double>()) <= 0.01)
+        within.push_back(r.value("tau", 0.0));
+    const std::string name = std::string(collision) == "trt" ? "TRT" : "BGK";
+    if (within.empty())
+      text += fmt::format(" {}: no τ within 1%.", name);
+    else
+      text += fmt::format(" {}: within 1% for τ from {:g} to {:g}.", name, *std::min_element(within.begin(), within.end()), *std::max_element(within.begin(), within.end()));
+    for (const auto& r : rows)
+      if (r.value("collision", "") == collision && r.value("status", "") == "diverged")
+        text += fmt::format(" {} stopped at τ = {:g}, gradient {:g}.", name, r.value("tau", 0.0), r.value("gradient", 0.0));
+  }
+  return text;
+}
+
+/// The campaign's step against the short shears: the scatter between steps, the energy balance,
+/// and the runs that stopped.
+std::string dem_timestep_choice(const CalibrateInputs& in, const nlohmann::json& rows) {
+  std::string text = fmt::format("The campaign's shear ran at safety {:.2g} (Δt over the Rayleigh step of the smallest grain).", in.scene_safety);
+  double largest_within = 0, reference = 0, worst = 0, energy_low = 1e300, energy_high = 0;
+  for (const auto& r : rows) {
+    if (r.value("status", "") == "blow-up") {
+      text += fmt::format(" Safety {:g} stopped: {}.", r.value("safety", 0.0), r.value("reason", std::string("?")));
+      continue;
+    }
+    if (r.contains("largest_change") && r["largest_change"].get<double>() == 0 && reference == 0) reference = r.value("safety", 0.0);
+    if (r.value("within_1pct", false)) largest_within = std::max(largest_within, r.value("safety", 0.0));
+    worst = std::max(worst, r.value("largest_change", 0.0));
+    energy_low = std::min(energy_low, r.value("energy_error", 0.0)), energy_high = std::max(energy_high, r.value("energy_error", 0.0));
+  }
+  if (reference > 0)
+    text += fmt::format(" Against safety {:g}, the largest change of peak or residual stress ratio or dilation is {:.1f}%{}; the energy balance closes to "
+                        "{:.1e}-{:.1e} of the work put in.",
+                        reference, 100 * worst,
+                        largest_within > reference ? fmt::format(" (the largest safety within 1%: {:g})", largest_within)
+                                                   : std::string(" (no larger safety within 1%: a shear's trajectory is chaotic, and another step is another run)"),
+                        energy_low, energy_high);
+  return text;
+}
+
 /// What the campaign used from each study, and what that costs in accuracy.
 nlohmann::json choices(const CalibrateInputs& in, const nlohmann::json& out) {
   nlohmann::json c = nlohmann::json::object();
@@ -237,17 +286,8 @@ nlohmann::json choices(const CalibrateInputs& in, const nlohmann::json& out) {
                                  "against {:.3g} s at one thread): the discretisation error of the cells' k.",
                                  mm(in.lbm.voxel), 100 * l.value("k_change", 0.0), mm(f), mm(in.settings.lbm_size), l0.value("wall_s", 0.0) / std::max(l.value("wall_s", 1e-9), 1e-9),
                                  l.value("wall_s", 0.0), l0.value("wall_s", 0.0));
-  c["lbm_stability"] = fmt::format("The campaign runs {} at τ = {:g} with a pressure gradient of {:g} (lattice units): TRT's k does not depend on τ, BGK's does; "
-                                   "the error column is against the campaign's own solve of the same cube ({} at τ = {:g}).",
-                                   in.lbm.collision == "trt" ? "TRT" : "BGK", in.lbm.tau, in.lbm.gradient, in.lbm.collision == "trt" ? "TRT" : "BGK", in.lbm.tau);
-  double largest_within = 0;
-  for (const auto& r : out["dem_timestep"])
-    if (r.value("within_1pct", false) && r.value("status", "") == "stable") largest_within = std::max(largest_within, r.value("safety", 0.0));
-  c["dem_timestep"] = fmt::format("The campaign's shear ran at safety {:.2g} (Δt over the Rayleigh step of the smallest grain); {}.", in.scene_safety,
-                                  largest_within > 0 ? fmt::format("the largest safety whose peak and residual stress ratio and dilation stay within 1% of the "
-                                                                   "smallest step's is {:g} on this short shear", largest_within)
-                                                     : std::string("no safety other than the smallest stays within 1% of its peak and residual stress ratio "
-                                                                   "and dilation on this short shear"));
+  c["lbm_stability"] = lbm_stability_choice(in, out["lbm_stability"]);
+  c["dem_timestep"] = dem_timestep_choice(in, out["dem_timestep"]);
   return c;
 }
 

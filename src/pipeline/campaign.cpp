@@ -114,8 +114,9 @@ void stage(Context& c, const std::string& name, const std::string& fingerprint, 
 /// Runs `count` jobs through the ledger's cache: job(i) computes, key(i) names its result file;
 /// each is `work` of the progress plan.
 /// `work` is one number for every job, or work(i) per job.
+/// `share_cores`: the jobs' results do not depend on the thread count (job_queue.hpp).
 template <class Work, class Key, class Job>
-JobCounts cached_jobs(Context& c, const std::string& stage_name, std::size_t count, Work&& work_spec, Key&& key, Job&& job) {
+JobCounts cached_jobs(Context& c, const std::string& stage_name, std::size_t count, Work&& work_spec, Key&& key, Job&& job, bool share_cores = false) {
   const auto work = [&](std::size_t i) {
     if constexpr (std::is_arithmetic_v<std::decay_t<Work>>)
       return static_cast<double>(work_spec);
@@ -145,7 +146,8 @@ JobCounts cached_jobs(Context& c, const std::string& stage_name, std::size_t cou
            [&](std::size_t done, std::size_t) {
              std::lock_guard<std::mutex> g(finished_lock);
              c.progress.job_done(work(todo[finished[done - 1]]));
-           });
+           },
+           share_cores);
   n.run = static_cast<long>(todo.size());
   return n;
 }
@@ -479,9 +481,11 @@ voxel::Box block_box(const std::vector<Cell>& cells) {
 void block_stage(Context& c, const std::vector<Cell>& cells) {
   const CampaignSettings& s = c.settings;
   std::string text = c.fingerprint.at("perm") + c.fingerprint.at("upscale") + fmt::format("\nblock {}", s.block);
-  const std::size_t n = s.block ? s.strains.size() * s.axes.size() : 0;
-  const auto strain_of = [&](std::size_t i) { return s.strains[i / s.axes.size()]; };
-  const auto axis_of = [&](std::size_t i) { return s.axes[i % s.axes.size()]; };
+  for (double b : s.block_strains) text += fmt::format(" {:.6f}", b);
+  for (int a : s.block_axes) text += kAxisName[a];
+  const std::size_t n = s.block ? s.block_strains.size() * s.block_axes.size() : 0;
+  const auto strain_of = [&](std::size_t i) { return s.block_strains[i / s.block_axes.size()]; };
+  const auto axis_of = [&](std::size_t i) { return s.block_axes[i % s.block_axes.size()]; };
   const auto key = [&](std::size_t i) { return fmt::format("s{}_{}", strain_label(strain_of(i)), kAxisName[axis_of(i)]); };
   stage(c, "block", fingerprint_of(text), {c.request.out / "block.csv"}, [&] {
     std::map<double, Snapshot> snapshots;
@@ -492,7 +496,7 @@ void block_stage(Context& c, const std::vector<Cell>& cells) {
       const Snapshot& snap = snapshots.at(strain_of(i));
       const voxel::Image image = voxel::voxelize(snap.spheres, snapshot_spec(block_box(cells), snap, s.voxel));
       return permeability_of(image, axis_of(i), s);
-    });
+    }, /*share_cores=*/true);  // the LBM's k does not depend on the thread count
     std::string csv = "strain,axis,k_block,k_fem,k_arithmetic,k_geometric,k_harmonic,fem_over_block,closest_to_block,converged,steps\n";
     for (std::size_t i = 0; i < n; ++i) {
       const nlohmann::json b = job_result(c, "block", key(i));
@@ -613,7 +617,7 @@ CalibrateInputs calibrate_inputs(const Context& c, const std::vector<Cell>& cell
 
 std::string calibrate_text(const CalibrateInputs& in) {
   const CalibrateSettings& k = in.settings;
-  std::string text = fmt::format("\ncalibrate v1 {} {:.17g} {} {} {:.17g} {:.17g} {} {:.17g} {:.17g} {:.17g} {:.17g} {}", k.on, k.lbm_size, in.lbm.collision,
+  std::string text = fmt::format("\ncalibrate v2 {} {:.17g} {} {} {:.17g} {:.17g} {} {:.17g} {:.17g} {:.17g} {:.17g} {}", k.on, k.lbm_size, in.lbm.collision,
                                  in.lbm.boundary, in.lbm.tau, in.lbm.tolerance, in.lbm.max_steps, in.lbm.voxel, k.dem_size[0], k.dem_size[1], k.dem_size[2],
                                  k.stability_steps);
   text += fmt::format(" axis {} strain {:.17g}", in.lbm.axis, k.dem_strain);
@@ -690,7 +694,7 @@ void plan_progress(Context& c, const std::vector<Cell>& cells) {
                    {"upscale", n_strains * n_axes * kFem},
                    {"kc", 0.01},
                    {"rev", n_rev * c.work.lbm_cell},
-                   {"block", s.block ? n_strains * n_axes * c.work.block : 0.0},
+                   {"block", s.block ? static_cast<double>(s.block_strains.size() * s.block_axes.size()) * c.work.block : 0.0},
                    {"crosschecks", crosschecks},
                    {"calibrate", calibrate_work(calibrate_inputs(c, cells, false))},
                    {"results", 0.01},

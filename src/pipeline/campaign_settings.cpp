@@ -25,15 +25,15 @@ std::vector<double> number_list(const Reader& rd, const toml::table& t, const st
   return out;
 }
 
-std::vector<int> axis_list(const Reader& rd, const toml::table& t) {
-  const toml::node* n = t.get("axes");
-  if (!n) return {1, 0};
+std::vector<int> axis_list(const Reader& rd, const toml::table& t, const std::string& key, std::vector<int> fallback) {
+  const toml::node* n = t.get(key);
+  if (!n) return fallback;
   const toml::array* a = n->as_array();
-  if (!a || a->empty() || a->size() > 3) rd.fail(*n, "'axes' must be an array of \"x\", \"y\", \"z\"", "the paper's: axes = [\"y\", \"x\"]");
+  if (!a || a->empty() || a->size() > 3) rd.fail(*n, "'" + key + "' must be an array of \"x\", \"y\", \"z\"", "the paper's: axes = [\"y\", \"x\"]");
   std::vector<int> out;
   for (const toml::node& e : *a) {
     const auto v = e.value<std::string>();
-    if (!v || v->size() != 1 || (*v)[0] < 'x' || (*v)[0] > 'z') rd.fail(*n, "'axes' must hold \"x\", \"y\" or \"z\"");
+    if (!v || v->size() != 1 || (*v)[0] < 'x' || (*v)[0] > 'z') rd.fail(*n, "'" + key + "' must hold \"x\", \"y\" or \"z\"");
     out.push_back((*v)[0] - 'x');
   }
   return out;
@@ -94,14 +94,14 @@ CampaignSettings load_campaign_settings(const std::filesystem::path& scene, cons
   const toml::table empty;
   if (node && !node->as_table()) rd.fail(*node, "'campaign' must be a [campaign] table");
   const toml::table& t = node ? *node->as_table() : empty;
-  rd.only_keys(t, "campaign", {"strains", "voxel", "axes", "collision", "tau", "boundary", "tolerance", "max_steps", "refine", "kc_space", "jobs", "rev_strains", "rev_points", "block", "crosschecks",
+  rd.only_keys(t, "campaign", {"strains", "voxel", "axes", "collision", "tau", "boundary", "tolerance", "max_steps", "refine", "kc_space", "jobs", "rev_strains", "rev_points", "block", "block_strains", "block_axes", "crosschecks",
                                "calibrate", "calibrate_voxels", "calibrate_lbm_size", "calibrate_taus", "calibrate_gradients", "calibrate_stability_steps",
                                "calibrate_safeties", "calibrate_dem_size", "calibrate_dem_strain"});
   c.strains = number_list(rd, t, "strains", c.strains);
   check_strains(rd, root, t, c.strains);
   c.voxel = rd.number(t, "voxel").value_or(c.voxel);
   if (!(c.voxel > 0)) rd.fail(*t.get("voxel"), "'voxel' must be a positive length (m)", "the paper's: voxel = 0.05e-3");
-  c.axes = axis_list(rd, t);
+  c.axes = axis_list(rd, t, "axes", c.axes);
   c.collision = rd.text(t, "collision").value_or(c.collision);
   if (c.collision != "trt" && c.collision != "bgk") rd.fail(*t.get("collision"), "'collision' must be \"trt\" or \"bgk\"");
   c.tau = rd.number(t, "tau").value_or(c.tau);
@@ -131,6 +131,14 @@ CampaignSettings load_campaign_settings(const std::filesystem::path& scene, cons
   if (!(points >= 1 && points <= 64) || points != std::floor(points)) rd.fail(*t.get("rev_points"), "'rev_points' must be a whole number in 1..64");
   c.rev_points = static_cast<int>(points);
   c.block = rd.flag(t, "block").value_or(c.block);
+  c.block_strains = number_list(rd, t, "block_strains", {c.strains.back()});
+  for (double b : c.block_strains)
+    if (std::none_of(c.strains.begin(), c.strains.end(), [&](double s) { return std::abs(s - b) < 1e-9; }))
+      rd.fail(*t.get("block_strains"), "block strain " + std::to_string(b) + " is not among the campaign strains", "give block_strains from 'strains'");
+  c.block_axes = axis_list(rd, t, "block_axes", {c.axes.front()});
+  for (int a : c.block_axes)
+    if (std::find(c.axes.begin(), c.axes.end(), a) == c.axes.end())
+      rd.fail(*t.get("block_axes"), "block axis is not among the campaign axes", "give block_axes from 'axes' (the FEM upscaling needs the cells' k along it)");
   if (const toml::node* n = t.get("crosschecks")) {
     const toml::array* a = n->as_array();
     if (!a) rd.fail(*n, "'crosschecks' must be an array of \"openvdb\", \"cgal\", \"openfoam\"");

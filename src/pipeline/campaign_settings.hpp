@@ -23,7 +23,9 @@ struct CampaignSettings {
   int jobs = 0;                     // concurrent single-threaded solves; 0: one per core
   std::vector<double> rev_strains;  // REV curves at these strains (among `strains`); empty: first, middle, last
   int rev_points = 8;               // sub-cubes per REV curve
-  bool block = true;                // direct LBM solve of the whole band block at each strain and axis
+  bool block = true;                // direct LBM solve of the whole band block at block_strains along block_axes
+  std::vector<double> block_strains;  // among `strains`; the scene's default: the last strain
+  std::vector<int> block_axes;        // among `axes`; the scene's default: the first axis
   std::vector<std::string> crosschecks{"openvdb", "cgal", "openfoam"};  // external codes on a subset of cells
   CalibrateSettings calibrate;      // the calibrate stage's studies (calibrate, calibrate_* keys)
 };

@@ -96,6 +96,33 @@ with open(os.path.join(out, "block.csv")) as f:
 if len(block_rows) != 4 or not all(r["converged"] == "1" and 0.8 < float(r["fem_over_block"]) < 1.25 for r in block_rows):
     failures.append(f"block.csv: {block_rows}")
 
+# calibrate: every study present; the finest voxel is its own reference; the TRT stability run at
+# the campaign's tau and gradient is the campaign's own solve again (bit for bit: k_error exactly 0);
+# dt = safety x the Rayleigh step, so the two short shears' steps are in the ratio of their safeties
+cal = json.load(open(os.path.join(out, "calibrate.json")))
+for key in ("voxel_measures", "lbm_voxel", "lbm_stability", "dem_timestep", "dem_stability", "choices", "campaign"):
+    if not cal.get(key):
+        failures.append(f"calibrate.json has no {key}")
+if cal.get("voxel_measures"):
+    finest = min(cal["voxel_measures"], key=lambda r: r["voxel"])
+    if len(cal["voxel_measures"]) != 2 or any(finest[k] != 0 for k in ("porosity_error", "euler_error", "sv_error")):
+        failures.append(f"calibrate voxel_measures: {cal['voxel_measures']}")
+if cal.get("lbm_voxel") and not all(r["status"] == "converged" and r["k"] > 0 for r in cal["lbm_voxel"]):
+    failures.append(f"calibrate lbm_voxel: {cal['lbm_voxel']}")
+stability = cal.get("lbm_stability", [])
+own = [r for r in stability if r["collision"] == "trt" and r["tau"] == 1.0 and r["gradient"] == 1e-5]
+if len(stability) != 8 or any(r["status"] not in ("converged", "not converged", "diverged") for r in stability) \
+        or not own or any(r.get("k_error") != 0 for r in own):
+    failures.append(f"calibrate lbm_stability: {stability}")
+dem = {r["safety"]: r for r in cal.get("dem_timestep", [])}
+if set(dem) != {0.3, 0.6} or any(r["status"] not in ("stable", "energy drift", "blow-up") for r in dem.values()):
+    failures.append(f"calibrate dem_timestep: {cal.get('dem_timestep')}")
+elif all("dt" in r for r in dem.values()) and abs(dem[0.6]["dt"] / dem[0.3]["dt"] - 2) > 1e-12:
+    failures.append(f"calibrate dem_timestep: dt {dem[0.3]['dt']} and {dem[0.6]['dt']} not in the ratio 0.6 / 0.3")
+fields = sorted(os.listdir(os.path.join(out, "fields"))) if os.path.isdir(os.path.join(out, "fields")) else []
+if len(fields) != 2 or not all(f.endswith(".vti") for f in fields):
+    failures.append(f"fields/: {fields} (the band and host cells' velocity fields)")
+
 # cross-checks: OpenVDB gives the seed fill's image voxel for voxel; the others run or say why not
 xc = json.load(open(os.path.join(out, "crosschecks.json")))
 for code in ("openvdb", "cgal", "openfoam"):
