@@ -1179,18 +1179,23 @@ def campaign_settings(c, cal):
     return s
 
 
-def calib_cell_text(c, cal, flow=True):
-    """Which cube the studies solved: 'the 2 mm cube cut from cell 1 (shear band; box …), flow along y'."""
+def calib_cell_text(c, cal, flow=True, whole_cell=False):
+    """What the studies measured: the calibration cell (box in calibrate.json's "cell") for the voxel
+    measures, its centred lbm_cube_edge cube for the LBM studies, e.g. 'the centred 2 mm cube of
+    cell 1 (shear band; cell box …), flow along y'."""
     cell = cal.get("cell") if isinstance(cal.get("cell"), dict) else {}
     box = cell.get("box") if isinstance(cell.get("box"), list) and len(cell.get("box")) == 6 else None
     box = [num(v) for v in box] if box else None
     edge, axis = num(cell.get("lbm_cube_edge")), cell.get("axis")
-    parts = [f"the {1e3 * edge:g} mm cube" if edge else "a cube"]
+    where, cid, zone = None, None, None
     if box and None not in box:
         where = ", ".join(f"{n} {1e3 * box[i]:.2f}–{1e3 * box[i + 3]:.2f}" for i, n in enumerate("xyz"))
-        cell, zone = cell_at(c, [(box[i] + box[i + 3]) / 2 for i in range(3)])
-        parts.append(f"cut from cell {cell} ({zone}; box {where} mm)" if cell else f"cut from the cell box {where} mm")
-    text = " ".join(parts)
+        cid, zone = cell_at(c, [(box[i] + box[i + 3]) / 2 for i in range(3)])
+    named = f"cell {cid} ({zone}; box {where} mm)" if cid else (f"the cell box {where} mm" if where else "the calibration cell")
+    if whole_cell:
+        text = f"the whole of {named}"
+    else:
+        text = (f"the centred {1e3 * edge:g} mm cube of {named}" if edge else f"a centred cube of {named}")
     return text + (f", flow along {axis}" if flow and isinstance(axis, str) else "")
 
 
@@ -1230,7 +1235,7 @@ def draw_calib_voxel_measures(c, rows, cal, camp):
     a.set_ylabel(f"change against the finest voxel{f' ({finest:g} mm)' if finest else ''} (%)")
     a.grid(alpha=0.3)
     a.legend(fontsize=8, loc="best")
-    return fig, (f"Pore measures of {calib_cell_text(c, cal, flow=False)}: relative change "
+    return fig, (f"Pore measures of {calib_cell_text(c, cal, flow=False, whole_cell=True)}: relative change "
                  "of the porosity, the Euler number (26-connected) and the surface to pore volume ratio against the "
                  "finest voxel, at each voxel edge. Dashed purple: the campaign's voxel.")
 
