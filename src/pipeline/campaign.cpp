@@ -135,19 +135,15 @@ JobCounts cached_jobs(Context& c, const std::string& stage_name, std::size_t cou
   }
   c.progress.begin_stage(stage_name, todo.size());
   c.progress.reused(reused_work);
-  std::mutex finished_lock;
-  std::vector<std::size_t> finished;  // todo positions done, in order of completion (the progress callback gets only a count)
-  run_jobs(todo.size(), c.settings.jobs,
-           [&](std::size_t t) {
-             c.ledger.store_job(stage_name, key(todo[t]), fp, job(todo[t]));
-             std::lock_guard<std::mutex> g(finished_lock);
-             finished.push_back(t);
-           },
-           [&](std::size_t done, std::size_t) {
-             std::lock_guard<std::mutex> g(finished_lock);
-             c.progress.job_done(work(todo[finished[done - 1]]));
-           },
-           share_cores);
+  std::mutex progress_lock;  // the bar is not thread-safe; each finished job counts its own work
+  run_jobs(
+      todo.size(), c.settings.jobs,
+      [&](std::size_t t) {
+        c.ledger.store_job(stage_name, key(todo[t]), fp, job(todo[t]));
+        std::lock_guard<std::mutex> g(progress_lock);
+        c.progress.job_done(work(todo[t]));
+      },
+      {}, share_cores);
   n.run = static_cast<long>(todo.size());
   return n;
 }
