@@ -1,5 +1,6 @@
 #include "lbm/permeability.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
@@ -64,6 +65,17 @@ std::vector<std::uint8_t> mirror_along(const std::array<std::int64_t, 3>& n, con
         out[static_cast<std::size_t>(i + m[0] * (j + m[1] * k))] = solid[static_cast<std::size_t>(x[0] + n[0] * (x[1] + n[1] * x[2]))];
       }
   return out;
+}
+
+std::uint64_t permeability_memory_bytes(const PermeabilityRequest& r) {
+  const auto pores = static_cast<std::uint64_t>(std::count(r.solid.begin(), r.solid.end(), std::uint8_t{0}));
+  const std::uint64_t copies = r.mirror ? 2 : 1;  // the mirrored domain is twice the image
+  const std::uint64_t voxels = copies * r.solid.size(), fluid = copies * pores;
+  const std::uint64_t population = r.precision == Precision::single ? sizeof(float) : sizeof(double);
+  const std::uint64_t masks = 4 * voxels;  // the image read, the request's copy, the percolating and the simulated masks
+  const std::uint64_t building = masks + 8 * voxels + fluid * (8 + kQ * 4);
+  const std::uint64_t solving = masks + fluid * (2 * kQ * population + 2 * kQ * 4 + 8 + 5 * 8);
+  return std::max(building, solving);
 }
 
 PermeabilityResult compute_permeability(const PermeabilityRequest& r) {

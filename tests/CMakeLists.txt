@@ -52,6 +52,7 @@ shearperm_script_test(shear.inertial_number shear/check_inertial_number.py slow 
 add_subdirectory(yade)
 # OpenFOAM simpleFoam on the voxel pore meshes: analytic duct, and the LBM on the same images
 shearperm_script_test(crosscheck.openfoam foam/crosscheck_openfoam.py crosscheck 600)
+set_tests_properties(crosscheck.openfoam PROPERTIES SKIP_RETURN_CODE 77)
 # upscale and fit-kc on the command line: Kozeny-Carman against scipy, bad fields and data get one line and exit 2
 shearperm_script_test(cli.upscale upscale/test_upscale_cli.py unit 120)
 # the campaign on tests/pipeline/tiny.toml: finite headline numbers, the stage cache, resume after SIGKILL, bad input
@@ -64,3 +65,4 @@ shearperm_script_test(crosscheck.openfoam_darcy upscale/crosscheck_openfoam_darc
 set_tests_properties(crosscheck.openfoam_darcy PROPERTIES SKIP_RETURN_CODE 77)
 # Euler numbers against scikit-image (Debian python3-skimage) on images the CLI wrote
 shearperm_script_test(crosscheck.skimage_euler voxel/crosscheck_skimage.py crosscheck 300)
+set_tests_properties(crosscheck.skimage_euler PROPERTIES SKIP_RETURN_CODE 77)

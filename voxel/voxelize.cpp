@@ -37,6 +37,11 @@ std::string to_string(VoxelMethod m) {
   return "?";
 }
 
+std::uint64_t voxelize_memory_bytes(const VoxelizeSpec& spec) {
+  const auto voxels = static_cast<std::uint64_t>(grid_for_box(spec.box, spec.dx).size());
+  return spec.method == VoxelMethod::openvdb ? 2 * voxels : voxels;
+}
+
 Image voxelize(const std::vector<Sphere>& spheres, const VoxelizeSpec& spec) {
   Image image(grid_for_box(spec.box, spec.dx));
   const bool any_periodic = spec.periodic[0] || spec.periodic[1] || spec.periodic[2];

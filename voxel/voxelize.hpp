@@ -24,6 +24,11 @@ struct VoxelizeSpec {
   std::optional<Box> cell;                         // periodic DEM cell (required when any axis is periodic)
 };
 
+/// Peak memory voxelize will take for `spec` (bytes): the image (1 byte per voxel) and, for the
+/// OpenVDB method, the level set's narrow band copied into it (counted as a second byte per voxel, an
+/// upper bound). Throws InputError for a bad box or voxel size, as voxelize does.
+std::uint64_t voxelize_memory_bytes(const VoxelizeSpec& spec);
+
 /// Builds the image. Throws InputError for a bad box/voxel size or a periodic axis without a cell.
 Image voxelize(const std::vector<Sphere>& spheres, const VoxelizeSpec& spec);
 

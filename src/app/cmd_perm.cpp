@@ -6,6 +6,7 @@
 
 #include "common.hpp"
 #include "core/error.hpp"
+#include "core/memory.hpp"
 #include "lbm/permeability.hpp"
 #include "lbm/vti_writer.hpp"
 #include "voxel/metaimage_io.hpp"
@@ -62,6 +63,12 @@ Subcommand add_perm(CLI::App& root, const GlobalOptions& global) {
     r.collision = opt->collision == "bgk" ? lbm::Collision::bgk : lbm::Collision::trt;
     r.boundary = opt->bc == "pressure" ? lbm::Boundary::pressure : lbm::Boundary::periodic;
     r.precision = opt->precision == "float" ? lbm::Precision::single : lbm::Precision::double_;
+    // before anything large is allocated: refuse an image the machine cannot hold
+    const std::uint64_t memory_estimate = lbm::permeability_memory_bytes(r);
+    require_memory(opt->image, "the lattice Boltzmann solve", memory_estimate, "use a coarser voxel, a smaller box or --precision float");
+    if (!global.quiet && ::isatty(STDERR_FILENO) == 1)
+      std::fprintf(stderr, "perm: memory estimate %s (%s available)\n", format_bytes(memory_estimate).c_str(),
+                   format_bytes(available_memory_bytes()).c_str());
     lbm::PermeabilityResult res;
     {
       // ends the progress line however the solve ends, so an error message starts on its own line
@@ -100,6 +107,7 @@ Subcommand add_perm(CLI::App& root, const GlobalOptions& global) {
                {"mirror", r.mirror},
                {"precision", opt->precision},
                {"fluid_nodes", res.fluid_nodes},
+               {"memory_estimate_bytes", memory_estimate},
                {"mflups", res.mflups},
                {"wall_s", res.wall_s},
                {"image", opt->image}},

@@ -3,6 +3,7 @@
 
 #include "common.hpp"
 #include "core/error.hpp"
+#include "core/memory.hpp"
 #include "voxel/metaimage_io.hpp"
 #include "voxel/pore_clusters.hpp"
 #include "voxel/voxelize.hpp"
@@ -38,6 +39,8 @@ Subcommand add_voxelize(CLI::App& root, const GlobalOptions&) {
     spec.cell = frame.cell;
     if (!opt->output.ends_with(".mhd")) throw InputError("-o " + opt->output + " does not end in .mhd", "name the output IMG.mhd");
 
+    const std::uint64_t memory_estimate = voxel::voxelize_memory_bytes(spec);
+    require_memory(opt->output, "the image", memory_estimate, "use a coarser --voxel or a smaller --box");
     const auto t_voxelize = std::chrono::steady_clock::now();
     const voxel::Image image = voxel::voxelize(packing.spheres, spec);
     const double voxelize_s = seconds_since(t_voxelize);
@@ -51,6 +54,7 @@ Subcommand add_voxelize(CLI::App& root, const GlobalOptions&) {
                {"method", voxel::to_string(spec.method)},
                {"spheres", packing.spheres.size()},
                {"voxelize_s", voxelize_s},
+               {"memory_estimate_bytes", memory_estimate},
                {"mvoxel_per_s", static_cast<double>(image.data.size()) / voxelize_s / 1e6},
                {"wall_s", seconds_since(start)},
                {"image", opt->output}},

@@ -30,7 +30,8 @@ void write_files_atomic(const std::vector<PendingFile>& files) {
   try {
     for (const auto& f : files) {
       if (f.path.has_parent_path() && !fs::is_directory(f.path.parent_path()))
-        throw RuntimeError(f.path.string() + ": directory " + f.path.parent_path().string() + " does not exist; create it first");
+        // a folder named on the command line that is not there is the user's input, not the machine's
+        throw InputError(f.path.string(), 0, "directory " + f.path.parent_path().string() + " does not exist", "create it first");
       temps.push_back(temporary_beside(f.path));
       write_one(temps.back(), f);
     }

@@ -70,6 +70,10 @@ else:
     expect_failure("header disagrees", ["morph", write("dims.mhd", header.replace("DimSize = 10 10 10", "DimSize = 10 10 11"))], "ok.raw")
     expect_failure("missing raw", ["morph", write("noraw.mhd", header.replace("ok.raw", "gone.raw"))], "noraw.mhd")
     expect_failure("not an image", ["morph", write("text.mhd", "hello world\n")], "text.mhd")
+    # sizes that must not become an allocation: zero, and far beyond the data file
+    expect_failure("DimSize 0", ["morph", write("zero.mhd", header.replace("DimSize = 10 10 10", "DimSize = 0 10 10"))], "DimSize")
+    expect_failure("DimSize 10^9", ["perm", write("huge.mhd", header.replace("DimSize = 10 10 10", "DimSize = 1000000000 1000000000 10"))],
+                   "truncated")
     res = run("morph", os.path.join(work, "ok.mhd"))
     m = json.loads(res.stdout)
     for key in ("porosity", "percolating_porosity_x", "percolating_porosity_y", "percolating_porosity_z", "euler_6",
@@ -87,6 +91,16 @@ else:
     ck = os.path.join(work, "perm.ck")
     run("perm", ok_img, "--max-steps", "200", "--checkpoint", ck, "--checkpoint-every", "0")
     expect_failure("perm resume of another run's checkpoint", ["perm", ok_img, "--tau", "0.9", "--checkpoint", ck, "--resume"], ck)
+    # the same checkpoint as another format version would write it (the magic's last byte), then
+    # one whose population count is damaged: each one line, never an allocation of the count
+    good_ck = open(ck, "rb").read()
+    write("other_version.ck", good_ck[:7] + b"9" + good_ck[8:], "wb")
+    expect_failure("perm resume of another version's checkpoint",
+                   ["perm", ok_img, "--checkpoint", os.path.join(work, "other_version.ck"), "--resume"], "format 9")
+    count_at = 8 + 8 + 8 + 8 + 4  # magic, fingerprint, step, previous, element size
+    write("huge_count.ck", good_ck[:count_at] + (2**60).to_bytes(8, "little") + good_ck[count_at + 8:], "wb")
+    expect_failure("perm resume of a checkpoint with a damaged count",
+                   ["perm", ok_img, "--checkpoint", os.path.join(work, "huge_count.ck"), "--resume"], "truncated checkpoint")
     write("perm.ck", "garbage")
     expect_failure("perm resume of a damaged checkpoint", ["perm", ok_img, "--checkpoint", ck, "--resume"], ck)
     vti = os.path.join(work, "v.vti")
@@ -106,6 +120,42 @@ else:
                     "relative_change", "max_mach", "reynolds", "length", "area"):
             if key not in p:
                 failures.append(f"perm JSON lacks {key}")
+
+# memory: an image beyond the machine is refused before it is allocated, with one line; the
+# estimate matches the peak resident memory of a real solve
+expect_failure("voxelize beyond memory", ["voxelize", good, "--box", "0,0,0,1,1,1", "--voxel", "1e-4", "-o", img], "memory", img)
+if os.path.exists(os.path.join(work, "ok.mhd")):
+    res = subprocess.run([binary, "perm", os.path.join(work, "ok.mhd")], capture_output=True, text=True, timeout=60,
+                         env=dict(os.environ, SHEARPERM_MEMORY_LIMIT="100000"))
+    failures.extend(one_line_failure("perm beyond SHEARPERM_MEMORY_LIMIT", res, "memory"))
+
+
+def peak_rss_bytes(args):
+    """(JSON output, peak resident bytes) of one run of the binary."""
+    proc = subprocess.Popen([binary, *args], stdout=subprocess.PIPE, stderr=subprocess.DEVNULL)
+    out = proc.stdout.read()
+    _, status, usage = os.wait4(proc.pid, 0)
+    proc.returncode = os.waitstatus_to_exitcode(status)
+    return (json.loads(out) if proc.returncode == 0 else None), usage.ru_maxrss * 1024
+
+
+# a pore space of 100³ voxels (a simple cubic lattice of grains, 64% pores): the estimate against the
+# peak resident memory above that of a 20³ image (the binary and its libraries)
+pack = write("lattice.csv", "x,y,z,r\n" + "".join(f"{(i + 0.5) * 1e-4},{(j + 0.5) * 1e-4},{(k + 0.5) * 1e-4},4.5e-5\n"
+                                               for i in range(10) for j in range(10) for k in range(10)))
+for name, box, dx in (("rss_small", "0,0,0,4e-4,4e-4,4e-4", "2e-5"), ("rss_big", "0,0,0,1e-3,1e-3,1e-3", "1e-5")):
+    run("voxelize", pack, "--box", box, "--voxel", dx, "--method", "raster", "-o", os.path.join(work, name + ".mhd"))
+for precision in ("double", "float"):
+    small, small_rss = peak_rss_bytes(["perm", os.path.join(work, "rss_small.mhd"), "--max-steps", "100", "--precision", precision])
+    big, big_rss = peak_rss_bytes(["perm", os.path.join(work, "rss_big.mhd"), "--max-steps", "100", "--precision", precision])
+    if small is None or big is None:
+        failures.append(f"memory estimate ({precision}): a perm run failed")
+        continue
+    ratio = (big_rss - small_rss) / big["memory_estimate_bytes"]
+    print(f"perm memory estimate ({precision}, {big['fluid_nodes']} fluid nodes): {big['memory_estimate_bytes'] / 2**20:.1f} MiB, "
+          f"peak resident above a 20³ run {(big_rss - small_rss) / 2**20:.1f} MiB (ratio {ratio:.3f})")
+    if not 0.95 < ratio < 1.05:
+        failures.append(f"memory estimate ({precision}): measured/estimated {ratio:.3f}, not within 5%")
 
 if failures:
     print("\n".join(failures))

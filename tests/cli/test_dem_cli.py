@@ -154,8 +154,19 @@ else:
     proc.send_signal(signal.SIGKILL)
     proc.wait()
     res = run("dem", long_scene, "-o", killed_dir, "--resume", "--set", "material[0].friction=0.5", env=env)
-    if res.returncode == 0 or "checkpoint" not in res.stderr:
-        failures.append(f"--resume with another --set was not refused: {res.stderr!r}")
+    failures.extend(one_line_failure("--resume with another --set", res, "checkpoint"))
+    # the same checkpoint as another format version writes it (the magic's last byte), then cut short
+    ck = os.path.join(killed_dir, "checkpoint.bin")
+    if os.path.exists(ck):
+        data = open(ck, "rb").read()
+        with open(ck, "wb") as f:
+            f.write(data[:7] + b"7" + data[8:])
+        failures.extend(one_line_failure("--resume of another version's checkpoint", run("dem", long_scene, "-o", killed_dir, "--resume", env=env),
+                                         "format 7"))
+        with open(ck, "wb") as f:
+            f.write(data[: len(data) // 2])
+        failures.extend(one_line_failure("--resume of a truncated checkpoint", run("dem", long_scene, "-o", killed_dir, "--resume", env=env),
+                                         "checkpoint.bin"))
 
 if failures:
     print("\n".join(failures))

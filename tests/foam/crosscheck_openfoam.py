@@ -8,7 +8,8 @@ binary as argument (label crosscheck).
   no-slip sides, and a DEM-like 2 mm cell at 0.05 mm (40³ voxels, the paper's PSD). The two
   discretizations differ where a throat is a voxel or two wide: the lattice also passes flow across
   voxel edges (D3Q19 diagonal links), the finite-volume mesh only across faces; half-way bounce-back
-  and the face walls put the no-slip surface at the same place."""
+  and the face walls put the no-slip surface at the same place.
+Exits 77 (ctest: skipped) when OpenFOAM is not installed."""
 import json
 import os
 import subprocess
@@ -17,6 +18,10 @@ import tempfile
 
 import numpy as np
 
+BASHRC = os.environ.get("SHEARPERM_OPENFOAM_BASHRC", "/usr/share/openfoam/etc/bashrc")
+if not os.path.exists(BASHRC):
+    print(f"OpenFOAM not found (no {BASHRC}): skipping the OpenFOAM cross-check (scripts/install-deps.sh installs it)")
+    sys.exit(77)
 binary = sys.argv[1]
 work = tempfile.mkdtemp(prefix="shearperm-foam-")
 failures = []
@@ -86,7 +91,7 @@ from cli_checks import one_line_failure  # noqa: E402
 
 res = subprocess.run([binary, "foam", cases["duct16"], "-o", os.path.join(work, "nofoam")], capture_output=True, text=True,
                      env=dict(os.environ, SHEARPERM_OPENFOAM_BASHRC="/nonexistent/bashrc"))
-failures += one_line_failure("OpenFOAM missing", res, "OpenFOAM not found")
+failures += one_line_failure("OpenFOAM missing", res, "OpenFOAM not found", code=1)  # the environment, not the input
 blocked = np.zeros((8, 8, 6), bool)
 blocked[:, :, 3] = True
 res = run("foam", write_image("blocked", blocked, dx), "--axis", "x", "-o", os.path.join(work, "blocked_case"))

@@ -2,7 +2,8 @@
 """Euler numbers of `shearperm morph` equal scikit-image's skimage.measure.euler_number (Debian
 python3-skimage; connectivity 1 = 6-connectivity, 3 = 26-connectivity; it pads with background as we
 do) exactly, on images written by `shearperm voxelize`. Also checks porosity and the percolating
-porosity against skimage.measure.label. Must run with Debian's /usr/bin/python3."""
+porosity against skimage.measure.label. Must run with Debian's /usr/bin/python3; exits 77 (ctest:
+skipped) when scikit-image is not installed."""
 import json
 import os
 import subprocess
@@ -10,7 +11,12 @@ import sys
 import tempfile
 
 import numpy as np
-from skimage.measure import euler_number, label
+
+try:
+    from skimage.measure import euler_number, label
+except ImportError as e:
+    print(f"scikit-image not importable ({e}): skipping (scripts/install-deps.sh installs python3-skimage)")
+    sys.exit(77)
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), os.pardir, os.pardir, "scripts"))
 from metaimage import read_pore_mask  # noqa: E402
