@@ -39,8 +39,9 @@ TEST(BoundaryComparison, PressureAgainstPeriodicAndMirroredOnDemLikeCell) {
   std::printf("[ bc ] k pressure %.4e, periodic %.4e (x%.3f), periodic mirrored %.4e (x%.3f) m²\n", k_pressure, k_periodic,
               k_periodic / k_pressure, k_mirror, k_mirror / k_pressure);
   // no-slip side walls cost the pressure set-up about one pore width of wall friction around the
-  // perimeter; the periodic image is continuous across every face. Same order, not the same number.
+  // perimeter; the periodic image is continuous across every face, so its k is the larger. The
+  // README's 1.14x and 1.18x, to the digits stated (regression values of this packing and seed).
   EXPECT_GT(k_pressure, 0.0);
-  EXPECT_LT(std::abs(std::log(k_periodic / k_pressure)), std::log(1.5));
-  EXPECT_LT(std::abs(std::log(k_mirror / k_pressure)), std::log(1.5));
+  EXPECT_NEAR(k_periodic / k_pressure, 1.14, 0.005);
+  EXPECT_NEAR(k_mirror / k_pressure, 1.18, 0.005);
 }

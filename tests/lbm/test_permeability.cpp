@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include "lbm/percolation.hpp"
 #include "lbm/permeability.hpp"
@@ -92,6 +93,8 @@ TEST(Permeability, DissipationEstimateConvergesToDarcyEstimate) {
   for (int L : {8, 16, 32}) {
     const PermeabilityResult res = compute_permeability(duct_request(L));
     const double gap = std::abs(res.k_dissipation / res.k - 1);
+    const double stated = L == 8 ? 0.023 : L == 16 ? 0.0060 : 0.0015;  // the README's −2.3%, −0.60%, −0.15%
+    EXPECT_NEAR(res.k_dissipation / res.k - 1, -stated, 0.05 * stated) << L;
     std::printf("[ dissipation ] duct L = %2d: k_dissipation / k - 1 = %+.3e\n", L, res.k_dissipation / res.k - 1);
     EXPECT_LT(gap, previous);
     previous = gap;
@@ -152,6 +155,12 @@ TEST(PressureBoundary, DuctAgreesWithBodyForceAndSeriesSolution) {
   const int L = 12;
   PermeabilityRequest periodic = duct_request(L, 2);
   const double k_periodic = compute_permeability(periodic).k;
+  // and the series solution of the duct, 0.0351443 L² over the channel (L² of the image's (L + 2)²
+  // cross-section), above it by the second-order error that the L = 8 and 16 ducts bracket (+1.4%
+  // and +0.37%, SquareDuct)
+  const double series = 0.0351443 * L * L * periodic.dx * periodic.dx * (L * L) / ((L + 2.0) * (L + 2.0));
+  EXPECT_GT(k_periodic / series - 1, 0.0037);
+  EXPECT_LT(k_periodic / series - 1, 0.014);
   for (int length : {4, 16}) {
     PermeabilityRequest r = duct_request(L, length);
     r.boundary = Boundary::pressure;
@@ -159,8 +168,8 @@ TEST(PressureBoundary, DuctAgreesWithBodyForceAndSeriesSolution) {
     ASSERT_TRUE(res.converged);
     std::printf("[ pressure ] duct L = %d, length %2d: k / k_body_force - 1 = %+.2e, flux mismatch %.1e, steps %ld\n", L, length,
                 res.k / k_periodic - 1, res.flux_mismatch, res.steps);
-    EXPECT_NEAR(res.k, k_periodic, 1e-3 * k_periodic);
-    EXPECT_LT(res.flux_mismatch, 1e-4);
+    EXPECT_NEAR(res.k, k_periodic, 1e-6 * k_periodic);  // the README's "to 1e-6"
+    EXPECT_LT(res.flux_mismatch, 1e-11);
     EXPECT_DOUBLE_EQ(res.length, (length + 1) * r.dx);
   }
 }
@@ -187,6 +196,31 @@ TEST(Precision, FloatStorageAgreesWithDouble) {
     std::printf("[ precision ] duct, %s: k_float / k_double - 1 = %+.2e\n", bc == Boundary::pressure ? "pressure" : "periodic",
                 single.k / k_double - 1);
     EXPECT_TRUE(single.converged);
-    EXPECT_NEAR(single.k, k_double, 1e-4 * k_double);
+    EXPECT_NEAR(single.k, k_double, 1e-6 * k_double);  // the README's "within 1e-6"
   }
+}
+
+// The README's "bit-identical with 1 and 2 threads": the collision and streaming are per node and the
+// sums that make k run in node order, so the thread count cannot change a bit of k.
+TEST(Permeability, BitIdenticalAtOneAndTwoThreads) {
+  PermeabilityRequest r;
+  r.n = {24, 24, 24};
+  r.dx = 1e-5;
+  r.solid.assign(24 * 24 * 24, 0);
+  const double centres[4][3] = {{6, 6, 6}, {18, 10, 14}, {9, 19, 17}, {15, 16, 5}};  // four grains of radius 6 voxels
+  for (std::int64_t k = 0; k < 24; ++k)
+    for (std::int64_t j = 0; j < 24; ++j)
+      for (std::int64_t i = 0; i < 24; ++i)
+        for (const auto& c : centres)
+          if (std::pow(i + 0.5 - c[0], 2) + std::pow(j + 0.5 - c[1], 2) + std::pow(k + 0.5 - c[2], 2) < 36) r.solid[at(r.n, i, j, k)] = 255;
+  r.max_steps = 400;  // enough steps for any difference in the order of the sums to show
+  const int threads = omp_get_max_threads();
+  omp_set_num_threads(1);
+  const PermeabilityResult one = compute_permeability(r);
+  omp_set_num_threads(2);
+  const PermeabilityResult two = compute_permeability(r);
+  omp_set_num_threads(threads);
+  EXPECT_GT(one.k, 0.0);
+  EXPECT_EQ(one.k, two.k);
+  EXPECT_EQ(one.k_dissipation, two.k_dissipation);
 }

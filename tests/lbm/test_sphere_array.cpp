@@ -45,9 +45,10 @@ double sphere_array_error(int diameter) {
 }  // namespace
 
 TEST(SphereArray, ErrorFallsFrom16To32NodesPerDiameter) {
+  // the README's −2.9% and −1.0%, each at its own resolution to the digits stated
   const double e16 = sphere_array_error(16), e32 = sphere_array_error(32);
-  EXPECT_LT(std::abs(e16), 0.10);
-  EXPECT_LT(std::abs(e32), 0.05);
+  EXPECT_NEAR(e16, -0.029, 0.0005);
+  EXPECT_NEAR(e32, -0.010, 0.0005);
   EXPECT_LT(std::abs(e32), std::abs(e16));
 }
 
