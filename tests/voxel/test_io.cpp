@@ -1,9 +1,11 @@
 // Particle CSV and MetaImage readers: round trips and every kind of bad input named in the issue.
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 
 #include <gtest/gtest.h>
 
+#include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "voxel/metaimage_io.hpp"
 #include "voxel/particles_io.hpp"
@@ -141,9 +143,32 @@ TEST(MetaImage, BadInputIsRejectedWithItsCause) {
   EXPECT_NE(input_error([&] { read_metaimage(write_text("grey.mhd", h)); }).find("voxel (1,1,1) at byte 21 has value 1"), std::string::npos);
 }
 
-TEST(MetaImage, FailedWriteLeavesNoFile) {
+TEST(MetaImage, MissingFolderIsBadInput) {
   Image img(VoxelGrid{{2, 2, 2}, 1.0, {0, 0, 0}});
   const fs::path p = tmp_dir() / "no-such-dir" / "x.mhd";
-  EXPECT_THROW(write_metaimage(p, img), RuntimeError);
+  EXPECT_THROW(write_metaimage(p, img), InputError);
   EXPECT_FALSE(fs::exists(p));
+}
+
+// Atomicity: a write that fails half-way (the second of two files that must appear together) leaves
+// the old files as they were and no temporary beside them. A writer that opened the targets
+// directly would leave the first file new and the second half-written.
+TEST(AtomicWrite, FailureHalfWayKeepsTheOldFilesAndLeavesNoTemporary) {
+  const fs::path dir = tmp_dir() / "atomic";
+  fs::create_directories(dir);
+  for (const char* name : {"a.txt", "b.txt"}) std::ofstream(dir / name) << "old " << name;
+  const auto fail_half_way = [](std::ostream& os) {
+    os << std::string(1 << 16, 'x');  // past any stream buffer: bytes reach the file
+    os.flush();
+    throw RuntimeError("disk full (simulated)");
+  };
+  EXPECT_THROW(write_files_atomic({{dir / "a.txt", [](std::ostream& os) { os << "new a"; }}, {dir / "b.txt", fail_half_way}}), RuntimeError);
+  const auto read = [](const fs::path& p) { std::ifstream in(p); return std::string(std::istreambuf_iterator<char>(in), {}); };
+  EXPECT_EQ(read(dir / "a.txt"), "old a.txt");
+  EXPECT_EQ(read(dir / "b.txt"), "old b.txt");
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 2) << "a temporary was left";
+  // and the same files written whole replace the old ones
+  write_files_atomic({{dir / "a.txt", [](std::ostream& os) { os << "new a"; }}, {dir / "b.txt", [](std::ostream& os) { os << "new b"; }}});
+  EXPECT_EQ(read(dir / "a.txt"), "new a");
+  EXPECT_EQ(read(dir / "b.txt"), "new b");
 }

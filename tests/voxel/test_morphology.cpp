@@ -127,9 +127,11 @@ TEST(Porosity, SimpleCubicArrayConvergesToOneMinusPiOverSix) {
   const double a = 1e-3;
   const Box cell{{0, 0, 0}, {2 * a, 2 * a, 2 * a}};
   const auto spheres = simple_cubic_array(cell, 2, 0.5 * a);
-  const std::pair<int, double> tolerance[] = {{8, 0.03}, {16, 0.01}, {32, 4e-3}, {64, 1e-3}};  // nodes per a
+  // the README's errors at 8, 16, 32 and 64 voxels per sphere, each to one unit of its last digit
+  // (a lattice-point count: the same on every machine)
+  const std::pair<int, double> stated[] = {{8, 2.3e-2}, {16, 7.7e-3}, {32, 3.0e-3}, {64, 4.5e-4}};  // nodes per a
   double first_error = 0, last_error = 0;
-  for (const auto& [n, tol] : tolerance) {
+  for (const auto& [n, value] : stated) {
     VoxelizeSpec s;
     s.box = cell;
     s.dx = a / n;
@@ -139,14 +141,15 @@ TEST(Porosity, SimpleCubicArrayConvergesToOneMinusPiOverSix) {
     const double phi = porosity(voxelize(spheres, s));
     const double error = std::abs(phi - exact);
     std::printf("[ SC array ] %2d voxels per sphere: porosity %.6f, error %.2e\n", n, phi, error);
-    EXPECT_LT(error, tol) << n;
+    EXPECT_NEAR(error, value, value < 1e-3 ? 1e-5 : value < 1e-2 ? 1e-4 : 1e-3) << n;
     if (n == 8) first_error = error;
     last_error = error;
   }
   EXPECT_LT(last_error, first_error / 8);
 }
 
-// Crofton with 13 directions on balls with sub-voxel centres: within 1% of 4πr² from r = 10 voxels.
+// Crofton with 13 directions on balls with sub-voxel centres: within 1% of 4πr² from r = 10 voxels,
+// and the README's 0.07% at r = 20 and 0.02% at r = 40 (mean of three centres, to 0.01%).
 TEST(Crofton, BallAreaWithinOnePercentAndConverging) {
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> offset(0.0, 1.0);
@@ -164,6 +167,8 @@ TEST(Crofton, BallAreaWithinOnePercentAndConverging) {
     }
     std::printf("[ Crofton ] ball r = %4.1f voxels: mean |relative error| %.4f\n", r, mean_abs);
     if (r >= 10) { EXPECT_LT(mean_abs, 0.01) << "r = " << r; }
+    if (r == 20) { EXPECT_NEAR(mean_abs, 0.0007, 0.0001); }
+    if (r == 40) { EXPECT_NEAR(mean_abs, 0.0002, 0.0001); }
     if (r == 5) error_at_5 = mean_abs;
     if (r == 40) error_at_40 = mean_abs;
   }
@@ -181,11 +186,16 @@ TEST(Crofton, UnitsAndImageBorder) {
   for (std::int64_t k = 4; k < 7; ++k)
     for (std::int64_t j = 0; j < 10; ++j)
       for (std::int64_t i = 0; i < 10; ++i) slab.at(i, j, k) = kPore;
+  // the weights from the literature, not from the code: the Voronoi areas (fractions of 4π) of the
+  // axis, face-diagonal and cube-diagonal directions on the unit sphere, Legland, Kiêu & Devaux (2007,
+  // Image Anal. Stereol. 26:83), each counted for a direction and its opposite
+  const double w_axis = 2 * 0.04577789120476, w_face = 2 * 0.03698062787608, w_cube = 2 * 0.03519563978232;
   const auto& d = crofton_directions();
-  const double per_area = 2 * (d[0].weight + 4 * d[3].weight / std::sqrt(2.0) + 4 * d[9].weight / std::sqrt(3.0));
+  for (int q = 0; q < 13; ++q) EXPECT_DOUBLE_EQ(d[static_cast<std::size_t>(q)].weight, q < 3 ? w_axis : q < 9 ? w_face : w_cube) << q;
+  const double per_area = 2 * (w_axis + 4 * w_face / std::sqrt(2.0) + 4 * w_cube / std::sqrt(3.0));
   EXPECT_NEAR(per_area, 0.9266, 1e-4);
   // counts: axis z: 100 columns x 2 planes; face diagonals with a z step: 9·10 pairs; cube diagonals: 9·9
-  const double expected = 2 * 2 * (d[2].weight * 100 + 4 * d[5].weight * 90 / std::sqrt(2.0) + 4 * d[9].weight * 81 / std::sqrt(3.0)) * dx * dx;
+  const double expected = 2 * 2 * (w_axis * 100 + 4 * w_face * 90 / std::sqrt(2.0) + 4 * w_cube * 81 / std::sqrt(3.0)) * dx * dx;
   EXPECT_NEAR(crofton_surface_area(slab), expected, 1e-12 * expected);
   Image all_pore(cube_grid(5, 5, 5, dx), kPore);
   EXPECT_DOUBLE_EQ(crofton_surface_area(all_pore), 0.0);  // the image border is not surface

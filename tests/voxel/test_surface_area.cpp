@@ -72,11 +72,12 @@ TEST(Crofton, BooleanModelWithinTwoPercentAtFiftyMicrons) {
                                                   voxel_centre_hull(box, dx), 20000, 5);
   std::printf("[ Crofton ] Boolean model at 0.05 mm: %.4f of the Monte-Carlo reference\n", crofton / ref.area);
   EXPECT_NEAR(crofton, ref.area, 0.02 * ref.area);
+  EXPECT_NEAR(crofton / ref.area, 0.997, 0.001);  // the README's "0.3% below", seeded reference
   if (!cgal_available()) GTEST_SKIP() << "built without CGAL";
   const Box hull = voxel_centre_hull(box, dx);
   const auto mesh = union_surface_area_cgal(spheres_meeting_box(spheres, hull, {false, false, false}, box), hull, 2);
   std::printf("[ Crofton ] Boolean model at 0.05 mm: %.4f of the CGAL reference\n", crofton / mesh.area);
-  EXPECT_NEAR(crofton, mesh.area, 0.02 * mesh.area);
+  EXPECT_NEAR(crofton / mesh.area, 0.999, 0.001);  // the README's "0.1% below CGAL's"
 }
 
 // Touching grains (DEM-like): the two references agree (CGAL vs Monte Carlo at 0.05 mm), and every gap narrower than about a voxel near a contact is filled in the
@@ -86,12 +87,16 @@ TEST(Crofton, DemLikeCellBiasFallsFirstOrderWithResolution) {
   const Box cell{{0, 0, 0}, {4e-3, 4e-3, 4e-3}};
   const auto grains = dem_like_cell(cell);
   double previous = 0;
-  for (double dx : {1e-4, 5e-5, 2.5e-5, 1.25e-5}) {
+  // the README's table, −13.4%, −6.7%, −3.2%, −1.6%, each to 0.1% (one packing, seed 3, and seeded
+  // Monte-Carlo references: regression values of the first-order law asserted below)
+  const std::pair<double, double> stated[] = {{1e-4, -0.134}, {5e-5, -0.067}, {2.5e-5, -0.032}, {1.25e-5, -0.016}};
+  for (const auto& [dx, stated_bias] : stated) {
     const Box clip = voxel_centre_hull(cell, dx);
     const auto ref = union_surface_area_monte_carlo(spheres_meeting_box(grains, clip, {true, true, true}, cell), clip, 20000, 6);
     const double bias = crofton_area(grains, cell, dx) / ref.area - 1;
     std::printf("[ Crofton ] DEM-like cell, dx = %.4g mm: bias %+.2f%%\n", dx * 1e3, 100 * bias);
     EXPECT_LT(bias, 0.0);  // surface is lost, never gained
+    EXPECT_NEAR(bias, stated_bias, 0.001) << dx;
     if (previous != 0) {
       EXPECT_GT(previous / bias, 1.5) << "first order: halving dx about halves the bias";
       EXPECT_LT(previous / bias, 2.7);
@@ -101,7 +106,7 @@ TEST(Crofton, DemLikeCellBiasFallsFirstOrderWithResolution) {
       if (cgal_available()) {
         const auto mesh = union_surface_area_cgal(spheres_meeting_box(grains, clip, {true, true, true}, cell), clip, 2);
         std::printf("[ Crofton ] DEM-like cell, dx = 0.05 mm: %.4f of the CGAL reference\n", crofton_area(grains, cell, dx) / mesh.area);
-        EXPECT_NEAR(mesh.area, ref.area, 3e-3 * ref.area);
+        EXPECT_NEAR(mesh.area, ref.area, 1e-3 * ref.area);  // the README's "within 0.1%"
       }
     }
     if (dx == 1.25e-5) { EXPECT_GT(bias, -0.02); }

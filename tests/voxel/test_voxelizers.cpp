@@ -123,7 +123,9 @@ TEST(Voxelizers, SolidVolumeOfABallConvergesToFourThirdsPiRCubed) {
   EXPECT_LT(error, first_error);
 }
 
-TEST(Voxelizers, OpenVdbDiffersOnAtMostOneVoxelIn10000) {
+// The README's "0 voxels differ": OpenVDB's level set, read at the voxel centres, is the raster's
+// voxel-centre rule voxel for voxel.
+TEST(Voxelizers, OpenVdbAgreesVoxelForVoxel) {
   if (!openvdb_available()) GTEST_SKIP() << "built without OpenVDB";
   const Box cell{{0, 0, 0}, {4e-3, 4e-3, 4e-3}};
   DenseRandomSpec dense;
@@ -139,7 +141,7 @@ TEST(Voxelizers, OpenVdbDiffersOnAtMostOneVoxelIn10000) {
   const std::size_t differ = count_differences(raster, vdb);
   std::printf("[ OpenVDB ] %zu of %zu voxels differ from the voxel-centre rule (%.2e)\n", differ, raster.data.size(),
               static_cast<double>(differ) / static_cast<double>(raster.data.size()));
-  EXPECT_LE(static_cast<double>(differ), 1e-4 * static_cast<double>(raster.data.size()));
+  EXPECT_EQ(differ, 0u);
   // spheres below OpenVDB's default Rmin of 1.5 voxels must not be dropped
   Box small{{0, 0, 0}, {1e-3, 1e-3, 1e-3}};
   const auto tiny = random_spheres(small, 40, 0.6 * kDx, 1.4 * kDx, 3);
@@ -147,7 +149,7 @@ TEST(Voxelizers, OpenVdbDiffersOnAtMostOneVoxelIn10000) {
   const Image tiny_vdb = voxelize(tiny, spec_for(small, kDx, VoxelMethod::openvdb));
   std::printf("[ OpenVDB ] small spheres: %zu of %lld solid voxels differ\n", count_differences(tiny_raster, tiny_vdb),
               static_cast<long long>(std::count(tiny_raster.data.begin(), tiny_raster.data.end(), kSolid)));
-  EXPECT_LE(count_differences(tiny_raster, tiny_vdb), 2u);
+  EXPECT_EQ(count_differences(tiny_raster, tiny_vdb), 0u);
 }
 
 TEST(Voxelizers, RejectsBadGrids) {
