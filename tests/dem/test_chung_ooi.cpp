@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include "dem/material.hpp"
 #include "dem/restitution.hpp"
 #include "dem/world.hpp"
 
@@ -54,7 +55,12 @@ World run_impact(World w, long max_steps) {
   return w;
 }
 
-double e_star_of(const Material& a, const Material& b) { return mix(a, b).e_star; }
+/// Hertz's contact modulus written out here, not taken from the code's mix(): 1/E* = (1 - ν1²)/E1 +
+/// (1 - ν2²)/E2 (Johnson 1985, Eq. 4.22), each E = 2G(1 + ν) recovered from the material's G.
+double e_star_of(const Material& a, const Material& b) {
+  const double young_a = 2 * a.shear_modulus * (1 + a.poisson), young_b = 2 * b.shear_modulus * (1 + b.poisson);
+  return 1.0 / ((1 - a.poisson * a.poisson) / young_a + (1 - b.poisson * b.poisson) / young_b);
+}
 
 }  // namespace
 
@@ -77,6 +83,50 @@ TEST(ChungOoi, Test1TwoIdenticalSpheresMatchHertz) {
     // elastic: the spheres leave with their approach speed
     EXPECT_NEAR(w.synchronized_velocity(0).x(), -v, 1e-3 * v) << m.name;
   }
+}
+
+// Unequal materials and sizes (beyond Chung & Ooi's equal pairs): a steel sphere on a glass one.
+// The reduced mass, radius and modulus all come from the two bodies here, so a wrong mixing rule
+// for unequal materials shows as a wrong peak force and contact time.
+TEST(ChungOoi, UnequalSpheresMatchHertzWithTheirReducedModulus) {
+  const Material steel = material("steel", 2.1e11, 0.29, 7850), glass = material("glass", 6.3e10, 0.20, 2500);
+  Particles p;
+  const double r_steel = 0.004, r_glass = 0.01, v = 1.5;
+  p.add(Vec3(-r_steel - 1e-5, 0, 0), r_steel, 0, steel.density);
+  p.add(Vec3(r_glass + 1e-5, 0, 0), r_glass, 1, glass.density);
+  p.velocity[0] = Vec3(v, 0, 0);
+  const double m_star = p.mass[0] * p.mass[1] / (p.mass[0] + p.mass[1]), r_star = r_steel * r_glass / (r_steel + r_glass);
+  const Hertz h = hertz_impact(m_star, e_star_of(steel, glass), r_star, v);
+  // and not the modulus of either pair of equal bodies
+  ASSERT_GT(std::abs(h.force / hertz_impact(m_star, e_star_of(steel, steel), r_star, v).force - 1), 0.1);
+  Settings s;
+  s.dt = h.duration / 4000;
+  World w = run_impact(World(p, {steel, glass}, {}, PeriodicBox{}, s), 100000);
+  const auto rec = w.contact_records();
+  ASSERT_EQ(rec.size(), 1u);
+  EXPECT_NEAR(rec[0].max_overlap / h.overlap, 1, 0.005);
+  EXPECT_NEAR(rec[0].max_normal_force / h.force, 1, 0.005);
+  EXPECT_NEAR(rec[0].duration / h.duration, 1, 0.005);
+  // elastic: momentum and kinetic energy as before, so the velocities of a 1-D elastic collision
+  const double total = p.mass[0] + p.mass[1];
+  EXPECT_NEAR(w.synchronized_velocity(0).x(), (p.mass[0] - p.mass[1]) / total * v, 1e-3 * v);
+  EXPECT_NEAR(w.synchronized_velocity(1).x(), 2 * p.mass[0] / total * v, 1e-3 * v);
+}
+
+// The pair rules for unequal materials, from the two materials' own moduli: Hertz's E* (above),
+// Mindlin's G* with 1/G* = (2 - ν1)/G1 + (2 - ν2)/G2 (Mindlin 1949; Johnson 1985, Eq. 7.35 for the
+// tangential compliance), the smaller friction coefficient and the mean damping ratio.
+TEST(PairMixing, UnequalMaterialsFollowHertzAndMindlin) {
+  const Material a = material("steel", 2.1e11, 0.29, 7850, 0.3, 0.1), b = material("rubber-like", 1.0e7, 0.45, 1100, 0.8, 0.3);
+  const PairParameters ab = mix(a, b), ba = mix(b, a);
+  EXPECT_NEAR(ab.e_star, e_star_of(a, b), 1e-12 * ab.e_star);
+  EXPECT_NEAR(ab.g_star, 1.0 / ((2 - 0.29) / a.shear_modulus + (2 - 0.45) / b.shear_modulus), 1e-12 * ab.g_star);
+  EXPECT_DOUBLE_EQ(ab.friction, 0.3);
+  EXPECT_DOUBLE_EQ(ab.damping, 0.2);
+  // symmetric, and a soft body sets the pair's stiffness
+  EXPECT_DOUBLE_EQ(ab.e_star, ba.e_star);
+  EXPECT_DOUBLE_EQ(ab.g_star, ba.g_star);
+  EXPECT_NEAR(ab.e_star, 1.0e7 / (1 - 0.45 * 0.45), 1e-3 * ab.e_star);
 }
 
 TEST(ChungOoi, Test2SphereOnRigidPlaneMatchesHertz) {

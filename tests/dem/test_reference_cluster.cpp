@@ -56,10 +56,17 @@ TEST(ReferenceCluster, ForcesMatchTheStoredValues) {
   std::ifstream stored(path);
   ASSERT_TRUE(stored) << path;
   std::istringstream fresh(now.str());
-  double a = 0, b = 0, scale = 0;
+  double a = 0, b = 0;
+  double scale[2] = {0, 0};  // the largest stored force (N) and torque (N m): each kind to its own scale
   std::vector<std::pair<double, double>> values;
-  while (fresh >> a && stored >> b) values.emplace_back(a, b), scale = std::max(scale, std::abs(b));
+  const auto kind = [](std::size_t k) { return k % 6 < 3 ? 0 : 1; };  // columns fx fy fz tx ty tz
+  while (fresh >> a && stored >> b) {
+    scale[kind(values.size())] = std::max(scale[kind(values.size())], std::abs(b));
+    values.emplace_back(a, b);
+  }
   ASSERT_EQ(values.size(), 2u * 27u * 6u);
-  ASSERT_GT(scale, 1.0);  // the cluster is loaded (forces of order newtons)
-  for (std::size_t k = 0; k < values.size(); ++k) EXPECT_NEAR(values[k].first, values[k].second, 1e-9 * scale) << "value " << k;
+  ASSERT_GT(scale[0], 1.0);   // the cluster is loaded (forces of order newtons)
+  ASSERT_GT(scale[1], 1e-5);  // and friction turns the spinning grains (torques of order F r)
+  for (std::size_t k = 0; k < values.size(); ++k)
+    EXPECT_NEAR(values[k].first, values[k].second, 1e-9 * scale[kind(k)]) << (kind(k) == 0 ? "force" : "torque") << " value " << k;
 }
