@@ -115,9 +115,12 @@ else:
 expect_failure("body without particles", GOOD.replace("[run]", "[[body]]\ndriven = \"x\"\n\n[run]"), "no particles")
 expect_failure("body index out of range", GOOD.replace('velocity = [10.0, 0.0, 0.0]', 'velocity = [10.0, 0.0, 0.0]\nbody = 3'), "[[body]]")
 
-# --resume: a longer scene killed once a checkpoint exists, then continued
-long_scene = write("long.toml", GOOD.replace("duration = 6e-5", "duration = 4e-3").replace("dt = 1e-8", "dt = 2e-9") +
-                   "\n".join(["", "[[plane]]", 'material = "glass"', "point = [0.0, 0.0, -0.0105]", "normal = [0.0, 0.0, 1.0]"]))
+# --resume: a longer scene killed once a checkpoint exists, then continued. The two grains rest on a
+# frictional plane under gravity (at their Hertz overlap under their weight, 0.106 µm) while they
+# slide, collide and part, so every checkpoint holds open contacts with their tangential springs:
+# the resume must restore them.
+long_scene = write("long.toml", GOOD.replace("duration = 6e-5", "duration = 4e-3").replace("dt = 1e-8", "dt = 2e-9\ngravity = [0.0, 0.0, -9.81]") +
+                   "\n".join(["", "[[plane]]", 'material = "glass"', "point = [0.0, 0.0, -0.009999894]", "normal = [0.0, 0.0, 1.0]"]))
 long_scene_text = open(long_scene).read().replace("[run]", "[run]\nhistory_every = 1000\ncheckpoint_every = 50000")
 write("long.toml", long_scene_text)
 env = dict(os.environ, OMP_NUM_THREADS="1")
@@ -145,6 +148,10 @@ else:
             failures.append("--resume: history.csv differs from the uninterrupted run's")
         if a != b:
             failures.append("--resume: summary.json differs from the uninterrupted run's")
+        # the plane contacts were open at every checkpoint: they last the whole run
+        plane_contacts = [c for c in a.get("contacts", []) if str(c.get("j", "")).startswith("plane")]
+        if len(plane_contacts) != 2 or any(c["duration"] < 0.99 * 4e-3 for c in plane_contacts):
+            failures.append(f"--resume scene: the grains did not stay on the plane: {plane_contacts}")
         if os.path.exists(os.path.join(killed_dir, "checkpoint.bin")):
             failures.append("the checkpoint was left after the run completed")
     # a checkpoint of another scene is refused
