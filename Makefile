@@ -3,7 +3,7 @@ BUILD ?= build
 JOBS  ?= $(shell nproc)
 CTEST_ARGS ?=
 
-.PHONY: deps configure build test test-all demo bench clean
+.PHONY: deps configure build test test-all test-sanitize fuzz demo bench clean
 
 deps:
 	bash scripts/install-deps.sh
@@ -20,6 +20,21 @@ test: build
 
 test-all: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS) $(CTEST_ARGS)
+
+# AddressSanitizer + UndefinedBehaviorSanitizer build (its own folder) running the unit tests
+SANITIZE_BUILD ?= build-sanitize
+test-sanitize: deps
+	cmake -S . -B $(SANITIZE_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSHEARPERM_SANITIZE=ON -DSHEARPERM_BUILD_BENCH=OFF
+	cmake --build $(SANITIZE_BUILD) -j $(JOBS)
+	cd $(SANITIZE_BUILD) && ctest --output-on-failure -j $(JOBS) -L unit $(CTEST_ARGS)
+
+# libFuzzer targets of the input readers (clang, its own folder), each run for 60 s: ctest -L fuzz
+FUZZ_BUILD ?= build-fuzz
+fuzz: deps
+	cmake -S . -B $(FUZZ_BUILD) -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSHEARPERM_FUZZ=ON \
+	  -DSHEARPERM_BUILD_TESTS=OFF -DSHEARPERM_BUILD_BENCH=OFF -DSHEARPERM_WITH_OPENVDB=OFF -DSHEARPERM_WITH_CGAL=OFF
+	cmake --build $(FUZZ_BUILD) -j $(JOBS) --target fuzzers
+	cd $(FUZZ_BUILD) && ctest --output-on-failure -L fuzz $(CTEST_ARGS)
 
 demo: build
 	bash scripts/demo.sh $(BUILD)

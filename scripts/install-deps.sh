@@ -7,6 +7,8 @@ set -euo pipefail
 packages=(
   # toolchain and build
   build-essential cmake ccache pkg-config
+  # clang and its libFuzzer runtime for `make fuzz`
+  clang libclang-rt-14-dev
   # C++ libraries (all header or -dev packages from Debian)
   libeigen3-dev libcgal-dev libgmp-dev libmpfr-dev
   libopenvdb-dev libtbb-dev libblosc-dev libboost-iostreams-dev libimath-dev

@@ -4,6 +4,11 @@ include(GoogleTest)
 # ctest -j runs two tests at once on two cores: OpenMP threads that spin while they wait then
 # starve each other (a 110 s run took over 600 s in CI), so waiting threads sleep.
 set(SHEARPERM_TEST_OMP "OMP_WAIT_POLICY=PASSIVE")
+# script tests that measure memory skip that check under the sanitizers (shadow memory)
+set(SHEARPERM_SANITIZED_ENV "")
+if(SHEARPERM_SANITIZE)
+  set(SHEARPERM_SANITIZED_ENV ";SHEARPERM_SANITIZED=1")
+endif()
 function(shearperm_gtest name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
@@ -38,7 +43,7 @@ function(shearperm_script_test name script label timeout)
   # scripts are named relative to tests/, wherever the call is
   add_test(NAME ${name} COMMAND ${SHEARPERM_PYTHON} ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/${script} $<TARGET_FILE:shearperm>)
   # one thread each: the scripts run the binary as a user would, two of them at once under ctest -j
-  set_tests_properties(${name} PROPERTIES LABELS ${label} TIMEOUT ${timeout} ENVIRONMENT "OMP_NUM_THREADS=1;${SHEARPERM_TEST_OMP}")
+  set_tests_properties(${name} PROPERTIES LABELS ${label} TIMEOUT ${timeout} ENVIRONMENT "OMP_NUM_THREADS=1;${SHEARPERM_TEST_OMP}${SHEARPERM_SANITIZED_ENV}")
 endfunction()
 
 # command line: bad input gets one line, a non-zero exit and no output file

@@ -110,6 +110,12 @@ Image read_metaimage(const fs::path& mhd_path) {
   const auto dim_fields = split_whitespace(dims.value);
   if (dim_fields.size() != 3) throw InputError(file, dims.line, "DimSize needs 3 integers, got '" + dims.value + "'");
   for (int a = 0; a < 3; ++a) g.n[a] = parse_positive_int(dim_fields[a], SourcePos{file, dims.line}, "DimSize");
+  // the voxel count must fit the index type before anything multiplies the three (UBSan found
+  // DimSize 10^9 10^9 10 overflowing std::int64_t in VoxelGrid::size())
+  constexpr std::int64_t kMaxVoxels = std::int64_t{1} << 48;
+  if (g.n[0] > kMaxVoxels / g.n[1] || g.n[0] * g.n[1] > kMaxVoxels / g.n[2])
+    throw InputError(file, dims.line, fmt::format("DimSize {} {} {} is more than 2^48 voxels", g.n[0], g.n[1], g.n[2]),
+                     "check the header; no image of this size fits in memory");
 
   const auto* spacing = h.count("ElementSpacing") ? &h.at("ElementSpacing") : h.count("ElementSize") ? &h.at("ElementSize") : nullptr;
   std::array<double, 3> sp{1, 1, 1};

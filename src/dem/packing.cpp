@@ -167,8 +167,9 @@ CompactionResult compact_isotropic(World& w, const CompactionSettings& s) {
   // relax: the servo is off while FIRE finds the static equilibrium of the grains in the fixed cell
   // (a fixed energy landscape; a moving cell keeps setting off rearrangements, and near jamming they
   // never die out). A minimum whose stresses have drifted out of the tolerance is strained back by
-  // the servo, and relaxed again; a drift beyond 10% brings the servo back at once. Relaxing lowers
-  // the stresses (the grains settle into the pores the servo's compression left), so each restrain
+  // the servo, and relaxed again; a drift beyond drift_limit (10%) brings the servo back at once
+  // (on the default scene, a relaxation let run on fell from 413 to 103 kPa over 130,000 steps).
+  // Relaxing lowers the stresses (the grains settle into the pores the servo's compression left), so each restrain
   // aims past the target by the change the last relaxation showed on that axis (at most 5%): aiming at
   // the target itself let the next minimum drift out again, 4 to 25 times over on one 2,197-grain
   // cell depending on the step.
@@ -190,7 +191,7 @@ CompactionResult compact_isotropic(World& w, const CompactionSettings& s) {
       if (phase == Phase::gas && (pr.solid_fraction >= s.quasi_static_from || pr.mean_stress >= 0.5 * s.target_mean_stress)) phase = Phase::approach;
       if (phase == Phase::approach && e.largest < s.stress_tolerance) phase = Phase::relax, servo = false, relax_start = e.relative;
       if (phase == Phase::relax && servo && off_aim(e, aim) < 0.5 * s.stress_tolerance) servo = false, fire = fresh, relax_start = e.relative;
-      if (phase == Phase::relax && !servo && e.largest > 0.1) servo = true, aim = Vec3::Zero();
+      if (phase == Phase::relax && !servo && e.largest > s.drift_limit) servo = true, aim = Vec3::Zero();
       if (phase == Phase::relax && !servo) {
         const Energy en = w.energy();
         pr.unbalanced = unbalanced_force_ratio(w, contacts);
@@ -203,7 +204,7 @@ CompactionResult compact_isotropic(World& w, const CompactionSettings& s) {
         const bool nearly_still = pr.unbalanced < f * s.max_unbalanced && pr.kinetic_to_elastic < f * f * s.max_kinetic_to_elastic;
         if ((still || nearly_still) && e.largest >= s.stress_tolerance) {  // a minimum, or nearly, but not at the target
           servo = true, ++out.restrains;
-          for (int a = 0; a < 3; ++a) aim[a] = std::clamp(relax_start[a] - e.relative[a], -0.05, 0.05);
+          for (int a = 0; a < 3; ++a) aim[a] = std::clamp(s.aim_fraction * (relax_start[a] - e.relative[a]), -0.05, 0.05);
         }
         // the tests must keep holding for hold_steps of plain dynamics (no FIRE): a state FIRE has
         // just quenched is not yet known to be static

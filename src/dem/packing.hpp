@@ -49,6 +49,8 @@ struct CompactionSettings {
   double fire_max_step = 1.5;  // FIRE's largest step over the critical (Rayleigh) step
   double relax_gain = 0;       // 1/s: a servo of this gain follows the stresses while FIRE relaxes (0: fixed cell)
   double early_restrain = 1;   // restrain when within this factor of the stillness limits (1: only at a minimum)
+  double drift_limit = 0.1;    // a relaxation whose stresses drift this far (relative) is strained back at once
+  double aim_fraction = 1;     // a restrain aims past σ* by this fraction of the last relaxation's change
   long max_steps = 3000000;
   long measure_every = 10;  // steps between stress evaluations (the rates are held between)
   struct Progress {

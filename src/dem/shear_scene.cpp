@@ -42,7 +42,8 @@ void read_packing(const Reader& rd, const toml::table& t, ShearScene& s) {
 
 void read_compaction(const Reader& rd, const toml::table& t, ShearScene& s) {
   rd.only_keys(t, "compaction", {"mean_stress", "gas_rate", "quasi_static_from", "inertial_number", "gain", "max_unbalanced", "max_kinetic_to_elastic",
-                                 "stress_tolerance", "max_steps", "hold_steps", "fire_max_step", "relax_gain", "early_restrain"});
+                                 "stress_tolerance", "max_steps", "hold_steps", "fire_max_step", "relax_gain", "early_restrain",
+                                 "drift_limit", "aim_fraction"});
   CompactionSettings& c = s.compaction;
   c.target_mean_stress = positive(rd, t, "mean_stress", c.target_mean_stress);
   c.gas_rate = positive(rd, t, "gas_rate", c.gas_rate);
@@ -58,6 +59,9 @@ void read_compaction(const Reader& rd, const toml::table& t, ShearScene& s) {
   c.fire_max_step = positive(rd, t, "fire_max_step", c.fire_max_step);
   c.early_restrain = positive(rd, t, "early_restrain", c.early_restrain);
   if (c.early_restrain < 1) rd.fail(*t.get("early_restrain"), "early_restrain must be >= 1 (1: restrain only at a minimum)");
+  c.drift_limit = positive(rd, t, "drift_limit", c.drift_limit);
+  c.aim_fraction = rd.number(t, "aim_fraction").value_or(c.aim_fraction);
+  if (!(c.aim_fraction >= 0 && c.aim_fraction <= 1)) rd.fail(*t.get("aim_fraction"), "aim_fraction must be in [0, 1] (0: aim at the target itself)");
   c.relax_gain = rd.number(t, "relax_gain").value_or(c.relax_gain);
   if (!(c.relax_gain >= 0)) rd.fail(*t.get("relax_gain"), "relax_gain must be >= 0 (0: the cell is fixed while the grains relax)");
   // I = γ̇ d √(ρ/p) at the target stress (GDR MiDi 2004)

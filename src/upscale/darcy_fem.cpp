@@ -164,8 +164,11 @@ LinearSystem assemble(const Mesh& mesh, const CellField& field, const std::vecto
                       const std::vector<long>& id, std::size_t unknowns, const std::vector<double>& p_boundary) {
   LinearSystem s;
   s.a.resize(static_cast<long>(unknowns), static_cast<long>(unknowns));
-  s.a.reserve(Eigen::VectorXi::Constant(static_cast<long>(unknowns), 27));
   s.b = Eigen::VectorXd::Zero(static_cast<long>(unknowns));
+  // every node on the two pressure faces (one element layer): nothing to solve. Eigen 3.4's
+  // makeCompressed() reads outer index 1 of a 0 x 0 matrix (AddressSanitizer, make test-sanitize)
+  if (unknowns == 0) return s;
+  s.a.reserve(Eigen::VectorXi::Constant(static_cast<long>(unknowns), 27));
   for_each_element(mesh, field, [&](std::size_t cell, const std::array<std::size_t, 8>& nodes) {
     if (is_closed(field.k[cell]) || !reach.active[nodes[0]]) return;
     for (int a = 0; a < 8; ++a) {

@@ -73,6 +73,8 @@ else:
     # sizes that must not become an allocation: zero, and far beyond the data file
     expect_failure("DimSize 0", ["morph", write("zero.mhd", header.replace("DimSize = 10 10 10", "DimSize = 0 10 10"))], "DimSize")
     expect_failure("DimSize 10^9", ["perm", write("huge.mhd", header.replace("DimSize = 10 10 10", "DimSize = 1000000000 1000000000 10"))],
+                   "2^48 voxels")
+    expect_failure("DimSize 1000^3 beside 1000 bytes", ["morph", write("big.mhd", header.replace("DimSize = 10 10 10", "DimSize = 1000 1000 1000"))],
                    "truncated")
     res = run("morph", os.path.join(work, "ok.mhd"))
     m = json.loads(res.stdout)
@@ -145,7 +147,7 @@ pack = write("lattice.csv", "x,y,z,r\n" + "".join(f"{(i + 0.5) * 1e-4},{(j + 0.5
                                                for i in range(10) for j in range(10) for k in range(10)))
 for name, box, dx in (("rss_small", "0,0,0,4e-4,4e-4,4e-4", "2e-5"), ("rss_big", "0,0,0,1e-3,1e-3,1e-3", "1e-5")):
     run("voxelize", pack, "--box", box, "--voxel", dx, "--method", "raster", "-o", os.path.join(work, name + ".mhd"))
-for precision in ("double", "float"):
+for precision in ("double", "float") if not os.environ.get("SHEARPERM_SANITIZED") else ():  # shadow memory
     small, small_rss = peak_rss_bytes(["perm", os.path.join(work, "rss_small.mhd"), "--max-steps", "100", "--precision", precision])
     big, big_rss = peak_rss_bytes(["perm", os.path.join(work, "rss_big.mhd"), "--max-steps", "100", "--precision", precision])
     if small is None or big is None:

@@ -84,6 +84,14 @@ for name, img in cases.items():
           f" {b['iterations']} iterations), LBM/OpenFOAM - 1 = {diff:+.2%}")
     if not b["converged"] or abs(diff) > 0.05:
         failures.append(f"{name}: LBM and OpenFOAM differ by {diff:+.2%} (converged: {b['converged']})")
+    # the mesh drops the pore voxels that only a voxel edge joins to the rest (the README's
+    # `lbm_nodes − cells`): none in the duct and the box, a few per thousand in the DEM-like cell
+    edge_only = (b["lbm_nodes"] - b["cells"]) / b["lbm_nodes"]
+    print(f"{name}: lbm_nodes - cells = {b['lbm_nodes'] - b['cells']} ({edge_only:.3%} of the LBM's nodes)")
+    if name != "DEM-like cell" and b["lbm_nodes"] != b["cells"]:
+        failures.append(f"{name}: {b['lbm_nodes'] - b['cells']} edge-only voxels where there are none")
+    if name == "DEM-like cell" and not 0.0015 <= edge_only < 0.0025:
+        failures.append(f"{name}: lbm_nodes - cells is {edge_only:.3%} of the nodes, not the README's 0.2%")
 
 # what goes wrong is one line: no OpenFOAM, nothing to simulate
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "cli"))
