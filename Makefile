@@ -21,12 +21,15 @@ test: build
 test-all: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS) $(CTEST_ARGS)
 
-# AddressSanitizer + UndefinedBehaviorSanitizer build (its own folder) running the unit tests
+# AddressSanitizer + UndefinedBehaviorSanitizer build (its own folder) running the unit tests; the
+# three command-line scripts that compact and shear whole DEM scenes (the code paths of the
+# Compaction and SimpleShear GoogleTest cases) run 3-5x over their time limits there and are left out
 SANITIZE_BUILD ?= build-sanitize
+SANITIZE_SKIP ?= ^cli[.](shear|shear_resume|reproduce)$$
 test-sanitize: deps
 	cmake -S . -B $(SANITIZE_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSHEARPERM_SANITIZE=ON -DSHEARPERM_BUILD_BENCH=OFF
 	cmake --build $(SANITIZE_BUILD) -j $(JOBS)
-	cd $(SANITIZE_BUILD) && ctest --output-on-failure -j $(JOBS) -L unit $(CTEST_ARGS)
+	cd $(SANITIZE_BUILD) && ctest --output-on-failure -j $(JOBS) -L unit -E '$(SANITIZE_SKIP)' $(CTEST_ARGS)
 
 # libFuzzer targets of the input readers (clang, its own folder), each run for 60 s: ctest -L fuzz
 FUZZ_BUILD ?= build-fuzz

@@ -42,7 +42,7 @@ int main(int argc, char** argv) {
     return root.exit(e);
   } catch (const CLI::ParseError& e) {
     // bad arguments are bad input: one line, exit 2 (the contract), not CLI11's own codes
-    std::cerr << "shearperm: " << e.what() << " (see --help)\n";
+    std::cerr << "shearperm: " << one_line(e.what()) << " (see --help)\n";
     return 2;
   }
   if (global.threads > 0) omp_set_num_threads(global.threads);
@@ -51,10 +51,10 @@ int main(int argc, char** argv) {
       if (sc.app->parsed()) sc.run();
     return 0;
   } catch (const InputError& e) {
-    std::cerr << "shearperm: " << e.what() << "\n";
+    std::cerr << "shearperm: " << one_line(e.what()) << "\n";
     return 2;
   } catch (const std::exception& e) {
-    std::cerr << "shearperm: " << e.what() << "\n";
+    std::cerr << "shearperm: " << one_line(e.what()) << "\n";
     return 1;
   }
 }

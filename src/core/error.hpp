@@ -14,6 +14,10 @@ public:
   InputError(const std::string& problem, const std::string& hint = "");  // no file involved (an option)
 };
 
+/// `text` on one line: a newline becomes \\n and any other control character \\xHH, so that a message
+/// quoting a damaged file or a library's own text still prints as one line (docs/cli.md).
+std::string one_line(const std::string& text);
+
 /// A failure of the environment (cannot write, external library refused).
 class RuntimeError : public std::runtime_error {
 public:

@@ -1,5 +1,6 @@
 // World::save / World::load: a plain binary dump of the dynamic state (native byte order; a
 // checkpoint is read back by the same build on the same machine).
+#include <cstdint>
 #include <istream>
 #include <ostream>
 #include <stdexcept>
@@ -39,11 +40,22 @@ struct In {
     if (!is.read(reinterpret_cast<char*>(&v), sizeof v)) throw std::runtime_error("checkpoint truncated");
   }
   void vec(Vec3& v) { pod(v[0]), pod(v[1]), pod(v[2]); }
+  /// Bytes left in the stream (every list item takes at least one), or the largest value when the
+  /// stream cannot tell.
+  std::uint64_t remaining() {
+    const std::streampos here = is.tellg();
+    if (here < 0) return UINT64_MAX;
+    is.seekg(0, std::ios::end);
+    const std::streampos end = is.tellg();
+    is.seekg(here);
+    return end >= here ? static_cast<std::uint64_t>(end - here) : 0;
+  }
   template <class T>
   void list(std::vector<T>& v) {
     std::uint64_t n = 0;
     pod(n);
-    if (n > (std::uint64_t{1} << 34)) throw std::runtime_error("checkpoint corrupt (implausible list size)");
+    // a damaged length must not become an allocation (libFuzzer: 100 GB from one changed byte)
+    if (n > (std::uint64_t{1} << 34) || n > remaining()) throw std::runtime_error("checkpoint corrupt (a list longer than the file)");
     v.resize(static_cast<std::size_t>(n));
     for (T& x : v) item(x);
   }

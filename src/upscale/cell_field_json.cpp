@@ -56,6 +56,8 @@ CellField read_cell_field_json(const std::string& path) {
     j = nlohmann::json::parse(text);
   } catch (const nlohmann::json::parse_error& e) {
     throw InputError(path, line_of(text, e.byte), "not valid JSON", "check the brackets and commas near this line");
+  } catch (const nlohmann::json::exception& e) {  // e.g. a number beyond double (libFuzzer)
+    throw InputError(path, 0, std::string("not usable JSON: ") + e.what(), "write numbers as plain decimals within double range");
   }
   for (const char* key : {"cells", "cell_size", "k"})
     if (!j.is_object() || !j.contains(key)) throw InputError(path, 0, fmt::format("no '{}' entry", key), "give cells [nx, ny, nz], cell_size [m, m, m] and k (one entry per cell, x fastest)");

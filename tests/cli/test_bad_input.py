@@ -3,6 +3,7 @@
 output file left behind (docs/cli.md). Run by ctest with the shearperm binary as argument."""
 import json
 import os
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -122,6 +123,22 @@ else:
                     "relative_change", "max_mach", "reynolds", "length", "area"):
             if key not in p:
                 failures.append(f"perm JSON lacks {key}")
+
+# inputs libFuzzer found (tests/fuzz/corpus/*/found-*, `make fuzz`), through the command line: each
+# gets exit 2 and one line naming its file (they once gave a multi-line message, exit 1, or a crash)
+corpus = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "fuzz", "corpus")
+found = {
+    "dem scene quoting a newline": ["dem", os.path.join(corpus, "fuzz_dem_scene", "found-newline-in-boolean.toml"), "-o", os.path.join(work, "f1")],
+    "shear scene quoting a newline": ["shear", os.path.join(corpus, "fuzz_shear_scene", "found-newline-in-boolean.toml"), "-o", os.path.join(work, "f2")],
+    "FIELD.json with a number beyond double": ["upscale", os.path.join(corpus, "fuzz_cell_field", "found-number-overflow.json")],
+}
+for label, args in found.items():
+    expect_failure(label, args, os.path.basename(args[1]))
+if os.path.exists(os.path.join(work, "ok.mhd")):
+    ck_found = os.path.join(work, "found-version-byte.ck")
+    shutil.copy(os.path.join(corpus, "fuzz_lbm_checkpoint", "found-version-byte.ck"), ck_found)
+    expect_failure("LBM checkpoint with a control byte for its version", ["perm", os.path.join(work, "ok.mhd"), "--checkpoint", ck_found, "--resume"],
+                   "found-version-byte.ck")
 
 # memory: an image beyond the machine is refused before it is allocated, with one line; the
 # estimate matches the peak resident memory of a real solve

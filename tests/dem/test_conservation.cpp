@@ -2,7 +2,9 @@
 // momentum with friction, periodic images against explicit copies, the neighbour list against all
 // pairs, and the Thornton-Randall path against Mindlin's closed-form loading and unloading curves.
 #include <cmath>
+#include <cstring>
 #include <random>
+#include <sstream>
 
 #include <gtest/gtest.h>
 
@@ -203,4 +205,40 @@ TEST(Stability, EnergyCreatedFromNothingStopsTheRunNamingTheCause) {
   }
   w.particles().velocity[0] = Vec3(std::nan(""), 0, 0);
   EXPECT_THROW(w.check_stability(), std::runtime_error);
+}
+
+// A damaged checkpoint (World::load) is refused with std::runtime_error, which the command line
+// reports as one line, exit 2: a huge length written at any offset of a saved state must not become
+// an allocation (libFuzzer found one that asked for 100 GB) or a crash. The state is restored bit for
+// bit from the undamaged copy.
+TEST(SavedState, DamagedLengthsAreRefusedWithoutAllocating) {
+  Particles p;
+  p.add(Vec3(0, 0, 0), 1e-3, 0, 2650);
+  p.add(Vec3(1.99e-3, 0, 0), 1e-3, 0, 2650);
+  p.velocity[0] = Vec3(0.1, 0.02, 0);
+  Settings s;
+  s.dt = 1e-8;
+  const Material quartz{"quartz", 29e9, 0.15, 2650, 0.5, 0.12};
+  World w(p, {quartz}, {}, PeriodicBox{}, s);
+  for (int k = 0; k < 100; ++k) w.step();
+  std::ostringstream saved;
+  w.save(saved);
+  const std::string state = saved.str();
+  for (std::size_t at = 0; at + 8 <= state.size(); ++at) {
+    std::string damaged = state;
+    const std::uint64_t huge = std::uint64_t{1} << 33;  // under the old 2^34 plausibility cap, 200 GB of Vec3
+    std::memcpy(damaged.data() + at, &huge, sizeof huge);
+    World fresh(p, {quartz}, {}, PeriodicBox{}, s);
+    std::istringstream in(damaged);
+    try {
+      fresh.load(in);  // a damaged value that is not a length may load: fine
+    } catch (const std::runtime_error&) {
+    }
+  }
+  World restored(p, {quartz}, {}, PeriodicBox{}, s);
+  std::istringstream in(state);
+  restored.load(in);
+  w.step(), restored.step();
+  EXPECT_EQ(w.particles().position[0], restored.particles().position[0]);
+  EXPECT_EQ(w.particles().force[1], restored.particles().force[1]);
 }
