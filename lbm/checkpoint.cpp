@@ -1,10 +1,10 @@
 #include "lbm/checkpoint.hpp"
 
-#include <cstring>
 #include <fstream>
 #include <iterator>
 
 #include "core/atomic_file.hpp"
+#include "core/binary_io.hpp"
 #include "core/error.hpp"
 
 namespace shearperm::lbm {
@@ -46,24 +46,17 @@ std::optional<Checkpoint> read_checkpoint(const std::filesystem::path& path) {
     throw InputError(path.string(), 0, "cannot read the checkpoint", "check its permissions");
   }
   const std::string hint = "delete it to start the run afresh";
-  char magic[8];
   Checkpoint c;
   std::int64_t step = 0;
   std::uint64_t count = 0;
-  if (!is.read(magic, sizeof magic) || std::memcmp(magic, kMagic, sizeof magic - 1) != 0)
-    throw InputError(path.string(), 0, "not a shearperm LBM checkpoint", hint);
-  if (magic[7] != kMagic[7])
-    throw InputError(path.string(), 0, std::string("a checkpoint of format ") + magic[7] + ", this build reads format " + kMagic[7], hint);
+  read_magic(is, path.string(), std::string(kMagic, sizeof kMagic), "shearperm LBM checkpoint", hint);
   if (!get(is, c.fingerprint) || !get(is, step) || !get(is, c.previous) || !get(is, c.element_size) || !get(is, count) ||
       (c.element_size != 4 && c.element_size != 8))
     throw InputError(path.string(), 0, "truncated checkpoint header", hint);
   c.step = static_cast<long>(step);
   // a damaged count must not become a huge allocation: the populations are the rest of the file
-  const std::streamoff here = is.tellg();
-  is.seekg(0, std::ios::end);
-  const std::streamoff left = is.tellg() - here;
-  is.seekg(here);
-  if (count > static_cast<std::uint64_t>(left) / c.element_size)
+  const std::uint64_t left = bytes_left(is);
+  if (count > left / c.element_size)
     throw InputError(path.string(), 0, "truncated checkpoint: " + std::to_string(count) + " populations announced, " + std::to_string(left) + " bytes follow", hint);
   c.populations.resize(static_cast<std::size_t>(count * c.element_size));
   if (!is.read(reinterpret_cast<char*>(c.populations.data()), static_cast<std::streamsize>(c.populations.size())) ||

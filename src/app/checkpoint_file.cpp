@@ -1,12 +1,12 @@
 // Checkpoint files of the long-running subcommands (dem, shear): an 8-byte magic, the run's
 // fingerprint, then the subcommand's own state; written atomically and fsynced.
 #include <fstream>
-#include <new>
 #include <stdexcept>
 #include <sstream>
 
 #include "common.hpp"
 #include "core/atomic_file.hpp"
+#include "core/binary_io.hpp"
 #include "core/error.hpp"
 #include "core/hash.hpp"
 
@@ -37,13 +37,10 @@ void write_checkpoint(const std::filesystem::path& path, const std::string& magi
 void read_checkpoint(const std::filesystem::path& path, const std::string& magic, std::uint64_t fingerprint,
                      const std::function<void(std::istream&)>& body) {
   std::ifstream is(path, std::ios::binary);
-  char stored_magic[8];
+  read_magic(is, path.string(), magic, "checkpoint of this subcommand", "delete it to start afresh (or resume with the build that wrote it)");
   std::uint64_t stored = 0;
-  if (!is.read(stored_magic, 8) || std::string(stored_magic, 7) != magic.substr(0, 7) || !is.read(reinterpret_cast<char*>(&stored), sizeof stored))
+  if (!is.read(reinterpret_cast<char*>(&stored), sizeof stored))
     throw InputError(path.string(), 0, "not a checkpoint of this subcommand", "delete it to start afresh");
-  if (stored_magic[7] != magic[7])  // the last byte of the magic is the format's version
-    throw InputError(path.string(), 0, std::string("a checkpoint of format ") + stored_magic[7] + ", this build reads format " + magic[7],
-                     "delete it to start afresh (or resume with the build that wrote it)");
   if (stored != fingerprint)
     throw InputError(path.string(), 0, "the checkpoint was written for another scene, --set or thread count",
                      "run with the same scene and options, or delete the checkpoint to start afresh");
@@ -51,9 +48,7 @@ void read_checkpoint(const std::filesystem::path& path, const std::string& magic
     body(is);
   } catch (const std::runtime_error& e) {
     throw InputError(path.string(), 0, e.what(), "delete it to start afresh");
-  } catch (const std::bad_alloc&) {  // a damaged length inside the body
-    throw InputError(path.string(), 0, "damaged checkpoint (a length beyond memory)", "delete it to start afresh");
-  } catch (const std::length_error&) {
+  } catch (const std::exception&) {  // a damaged length the body's own checks missed (std::bad_alloc, std::length_error)
     throw InputError(path.string(), 0, "damaged checkpoint (a length beyond memory)", "delete it to start afresh");
   }
 }

@@ -108,9 +108,11 @@ void fire_step(World& w, FireState& state) {
   const auto free = [&p](std::size_t i) { return p.motion[i] == Motion::free && p.body[i] < 0; };
   // over the threads, each sum in a fixed order (ordered_sum): the same bits for a thread count
   const bool parallel = p.size() >= 2048;
-  const double power = ordered_sum(p.size(), parallel, [&](std::size_t i) { return free(i) ? p.force[i].dot(p.velocity[i]) : 0.0; });
-  const double vv = ordered_sum(p.size(), parallel, [&](std::size_t i) { return free(i) ? p.velocity[i].squaredNorm() : 0.0; });
-  const double ff = ordered_sum(p.size(), parallel, [&](std::size_t i) { return free(i) ? p.force[i].squaredNorm() : 0.0; });
+  // one pass for the three: power F·v, v·v and F·F
+  const Vec3 sums = ordered_sum<Vec3>(p.size(), parallel, [&](std::size_t i) {
+    return free(i) ? Vec3(p.force[i].dot(p.velocity[i]), p.velocity[i].squaredNorm(), p.force[i].squaredNorm()) : Vec3(Vec3::Zero());
+  });
+  const double power = sums[0], vv = sums[1], ff = sums[2];
   if (power > 0 && ff > 0) {
     const double mix = state.alpha * std::sqrt(vv / ff);
     const auto n = static_cast<std::int64_t>(p.size());

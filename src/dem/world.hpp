@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include <type_traits>
+
 #include <omp.h>
 
 #include "dem/contact_law.hpp"
@@ -94,20 +96,22 @@ struct ContactRecord {
 double rayleigh_step(const Particles& p, const std::vector<Material>& materials);
 
 /// Σ term(i) for i < n, over OpenMP threads when `parallel`, the threads' partial sums added in
-/// thread order: the same bits for the same thread count.
-template <class Term>
-double ordered_sum(std::size_t n, bool parallel, const Term& term) {
+/// thread order: the same bits for the same thread count. `T` may be a fixed-size Eigen vector, to
+/// take several sums in one pass (each component in the same order as alone).
+template <class T = double, class Term>
+T ordered_sum(std::size_t n, bool parallel, const Term& term) {
+  const auto zero = [] { if constexpr (std::is_arithmetic_v<T>) return T{0}; else return T(T::Zero()); };
   const int threads = parallel ? omp_get_max_threads() : 1;
-  std::vector<double> part(static_cast<std::size_t>(threads), 0.0);
+  std::vector<T> part(static_cast<std::size_t>(threads), zero());
 #pragma omp parallel num_threads(threads) if (threads > 1)
   {
-    double sum = 0;
+    T sum = zero();
 #pragma omp for schedule(static)
     for (std::size_t i = 0; i < n; ++i) sum += term(i);
     part[static_cast<std::size_t>(omp_get_thread_num())] = sum;
   }
-  double total = 0;
-  for (double v : part) total += v;
+  T total = zero();
+  for (const T& v : part) total += v;
   return total;
 }
 

@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <type_traits>
 
+#include "core/binary_io.hpp"
 #include "dem/world.hpp"
 
 namespace shearperm::dem {
@@ -40,22 +41,13 @@ struct In {
     if (!is.read(reinterpret_cast<char*>(&v), sizeof v)) throw std::runtime_error("checkpoint truncated");
   }
   void vec(Vec3& v) { pod(v[0]), pod(v[1]), pod(v[2]); }
-  /// Bytes left in the stream (every list item takes at least one), or the largest value when the
-  /// stream cannot tell.
-  std::uint64_t remaining() {
-    const std::streampos here = is.tellg();
-    if (here < 0) return UINT64_MAX;
-    is.seekg(0, std::ios::end);
-    const std::streampos end = is.tellg();
-    is.seekg(here);
-    return end >= here ? static_cast<std::uint64_t>(end - here) : 0;
-  }
   template <class T>
   void list(std::vector<T>& v) {
     std::uint64_t n = 0;
     pod(n);
-    // a damaged length must not become an allocation (libFuzzer: 100 GB from one changed byte)
-    if (n > (std::uint64_t{1} << 34) || n > remaining()) throw std::runtime_error("checkpoint corrupt (a list longer than the file)");
+    // a damaged length must not become an allocation (libFuzzer: 100 GB from one changed byte);
+    // every item takes at least one byte of the file
+    if (n > (std::uint64_t{1} << 34) || n > bytes_left(is)) throw std::runtime_error("checkpoint corrupt (a list longer than the file)");
     v.resize(static_cast<std::size_t>(n));
     for (T& x : v) item(x);
   }

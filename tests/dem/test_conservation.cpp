@@ -37,6 +37,15 @@ Particles gas(int n, unsigned seed, double speed) {
 
 PeriodicBox periodic_cube(double l) { return PeriodicBox::periodic_cube(l); }
 
+/// Two 1 mm glass grains on the x axis, the second at `x1`, the first moving at `v0`.
+Particles two_grains(double x1, const Vec3& v0) {
+  Particles p;
+  p.add(Vec3(0, 0, 0), 1e-3, 0, 2800);
+  p.add(Vec3(x1, 0, 0), 1e-3, 0, 2800);
+  p.velocity[0] = v0;
+  return p;
+}
+
 }  // namespace
 
 TEST(Conservation, ElasticFrictionlessCollisionsKeepTheEnergy) {
@@ -186,12 +195,8 @@ TEST(ThorntonRandall, UnloadingIsMasingsDoubledCurve) {
 TEST(Stability, EnergyCreatedFromNothingStopsTheRunNamingTheCause) {
   // an unstable step creates energy that no driver supplied; here a grain is moved into a deep
   // overlap behind the integrator's back, which the balance must catch the same way
-  Particles p;
-  p.add(Vec3(0, 0, 0), 1e-3, 0, 2800);
-  p.add(Vec3(2.2e-3, 0, 0), 1e-3, 0, 2800);
-  p.velocity[0] = Vec3(0.1, 0, 0);
   Settings s;
-  World w(p, {glass()}, {}, PeriodicBox{}, s);
+  World w(two_grains(2.2e-3, Vec3(0.1, 0, 0)), {glass()}, {}, PeriodicBox{}, s);
   for (int k = 0; k < 10; ++k) w.step();
   EXPECT_NO_THROW(w.check_stability());
   w.particles().position[1] = Vec3(1.8e-3, 0, 0);
@@ -212,14 +217,11 @@ TEST(Stability, EnergyCreatedFromNothingStopsTheRunNamingTheCause) {
 // an allocation (libFuzzer found one that asked for 100 GB) or a crash. The state is restored bit for
 // bit from the undamaged copy.
 TEST(SavedState, DamagedLengthsAreRefusedWithoutAllocating) {
-  Particles p;
-  p.add(Vec3(0, 0, 0), 1e-3, 0, 2650);
-  p.add(Vec3(1.99e-3, 0, 0), 1e-3, 0, 2650);
-  p.velocity[0] = Vec3(0.1, 0.02, 0);
+  const Particles p = two_grains(1.99e-3, Vec3(0.1, 0.02, 0));  // in contact: the state holds its history
   Settings s;
   s.dt = 1e-8;
-  const Material quartz{"quartz", 29e9, 0.15, 2650, 0.5, 0.12};
-  World w(p, {quartz}, {}, PeriodicBox{}, s);
+  const Material frictional = glass(0.5, 0.12);
+  World w(p, {frictional}, {}, PeriodicBox{}, s);
   for (int k = 0; k < 100; ++k) w.step();
   std::ostringstream saved;
   w.save(saved);
@@ -228,14 +230,14 @@ TEST(SavedState, DamagedLengthsAreRefusedWithoutAllocating) {
     std::string damaged = state;
     const std::uint64_t huge = std::uint64_t{1} << 33;  // under the old 2^34 plausibility cap, 200 GB of Vec3
     std::memcpy(damaged.data() + at, &huge, sizeof huge);
-    World fresh(p, {quartz}, {}, PeriodicBox{}, s);
+    World fresh(p, {frictional}, {}, PeriodicBox{}, s);
     std::istringstream in(damaged);
     try {
       fresh.load(in);  // a damaged value that is not a length may load: fine
     } catch (const std::runtime_error&) {
     }
   }
-  World restored(p, {quartz}, {}, PeriodicBox{}, s);
+  World restored(p, {frictional}, {}, PeriodicBox{}, s);
   std::istringstream in(state);
   restored.load(in);
   w.step(), restored.step();
