@@ -5,7 +5,6 @@
 #include <cmath>
 #include <cstring>
 #include <optional>
-#include <immintrin.h>
 #include <stdexcept>
 #include <string>
 
@@ -19,26 +18,44 @@ namespace shearperm::lbm {
 namespace {
 
 constexpr std::size_t kBlock = 128;  // nodes per block of the update
-constexpr std::size_t kStreamingStoreBytes = std::size_t{8} << 20;
+// the storage scheme, part of a checkpoint's fingerprint: 2 is the in-place AA layout (1, two
+// lattices, wrote populations in their natural slots and cannot be resumed by this code)
+constexpr double kLatticeLayout = 2;
 
-/// For each (q, node), the index in the population array that streaming pulls from: population q of
-/// the upstream node, or, where that is a wall, the node's own opposite population (half-way
-/// bounce-back). One branch-free gather per population in the update.
-HugeBuffer<std::uint32_t> pull_table(const FluidDomain& d) {
+/// The neighbour table of the odd steps of the AA pattern (see solve_flow_stored_as): for each
+/// (q, node), the slot population q is read from, which is slot opposite(q) of the upstream node, or
+/// the node's own slot q where the upstream voxel is wall (half-way bounce-back), or the ghost slot
+/// of an open link. The same step writes its post-collision population q to table[opposite(q)][node]
+/// (the slot the downstream node will read), so one table serves both the gather and the scatter.
+HugeBuffer<std::uint32_t> odd_step_table(const FluidDomain& d) {
   const std::size_t N = d.nodes();
   if (kQ * N + d.open_links.size() > std::size_t{UINT32_MAX}) throw std::runtime_error("too many fluid nodes for 32-bit population indices");
-  HugeBuffer<std::uint32_t> pull(kQ * N);
+  HugeBuffer<std::uint32_t> table(kQ * N);
   for (int q = 0; q < kQ; ++q)
     for (std::size_t n = 0; n < N; ++n) {
       const std::int32_t up = d.upstream[q * N + n];
-      pull[q * N + n] = static_cast<std::uint32_t>(up >= 0 ? q * N + static_cast<std::size_t>(up) : static_cast<std::size_t>(opposite(q)) * N + n);
+      table[q * N + n] = static_cast<std::uint32_t>(up >= 0 ? static_cast<std::size_t>(opposite(q)) * N + static_cast<std::size_t>(up) : q * N + n);
     }
-  // open links pull from the ghost slots stored after the kQ·N populations
+  // open links read from the ghost slots stored after the kQ·N populations
   for (std::size_t g = 0; g < d.open_links.size(); ++g) {
     const OpenLink& l = d.open_links[g];
-    pull[l.q * N + static_cast<std::size_t>(l.node)] = static_cast<std::uint32_t>(kQ * N + g);
+    table[l.q * N + static_cast<std::size_t>(l.node)] = static_cast<std::uint32_t>(kQ * N + g);
   }
-  return pull;
+  return table;
+}
+
+/// The slot that holds the post-collision population q of `node` once `steps_done` steps have run:
+/// even steps (and the initial state) leave it in the node's own slot opposite(q), odd steps in the
+/// slot the downstream node reads.
+inline std::size_t post_collision_slot(const HugeBuffer<std::uint32_t>& table, std::size_t N, long steps_done, int q, std::size_t node) {
+  const std::size_t own = static_cast<std::size_t>(opposite(q)) * N + node;
+  return steps_done % 2 == 0 ? own : table[own];
+}
+
+/// The slot that the step after `steps_done` reads population q of `node` from (its pre-collision
+/// value: streamed, bounced back or from the ghost).
+inline std::size_t pre_collision_slot(const HugeBuffer<std::uint32_t>& table, std::size_t N, long steps_done, int q, std::size_t node) {
+  return steps_done % 2 == 0 ? table[q * N + node] : q * N + node;
 }
 
 /// The paper's Eq. 10 (second-order equilibrium, c_s² = 1/3).
@@ -112,40 +129,30 @@ void collide_block(double (&buf)[kQ][kBlock], std::size_t count, const Relaxatio
   }
 }
 
-/// Ghost populations of the open faces from the current (post-collision) populations. Storage holds
-/// deviations from the rest state, h_q = f_q - w_q (see solve_flow).
+/// Ghost populations of the open faces from the post-collision populations of `steps_done` steps.
+/// Storage holds deviations from the rest state, h_q = f_q - w_q (see solve_flow_stored_as). Where
+/// the next step reads them: an odd step reads the ghost slots through the table; an even step
+/// reads each open link's own slot q of its node, which no post-collision population occupies after
+/// an odd step, so writing it cannot race with another link's reads.
 template <class T>
-void fill_ghosts(const FluidDomain& d, const FlowSettings& s, HugeBuffer<T>& h) {
+void fill_ghosts(const FluidDomain& d, const FlowSettings& s, const HugeBuffer<std::uint32_t>& table, long steps_done, HugeBuffer<T>& h) {
   const std::size_t N = d.nodes();
   const auto links = static_cast<std::int64_t>(d.open_links.size());
 #pragma omp parallel for schedule(static)
   for (std::int64_t g = 0; g < links; ++g) {
     const OpenLink& l = d.open_links[static_cast<std::size_t>(g)];
     const auto ref = static_cast<std::size_t>(l.reference);
-    double rho = 0, j0 = 0, j1 = 0, j2 = 0;
+    double rho = 0, j0 = 0, j1 = 0, j2 = 0, f_ref = 0;
     for (int q = 0; q < kQ; ++q) {
-      const double v = static_cast<double>(h[q * N + ref]) + kW[q];
+      const double v = static_cast<double>(h[post_collision_slot(table, N, steps_done, q, ref)]) + kW[q];
       rho += v, j0 += v * kC[q][0], j1 += v * kC[q][1], j2 += v * kC[q][2];
+      if (q == l.q) f_ref = v;
     }
     const double u0 = j0 / rho, u1 = j1 / rho, u2 = j2 / rho;
     const double rho_set = l.side == 0 ? s.rho_inlet : s.rho_outlet;
-    const double f_ref = static_cast<double>(h[l.q * N + ref]) + kW[l.q];
-    h[kQ * N + static_cast<std::size_t>(g)] =
-        static_cast<T>(equilibrium(l.q, rho_set, u0, u1, u2) + f_ref - equilibrium(l.q, rho, u0, u1, u2) - kW[l.q]);
+    const std::size_t slot = steps_done % 2 == 0 ? kQ * N + static_cast<std::size_t>(g) : l.q * N + static_cast<std::size_t>(l.node);
+    h[slot] = static_cast<T>(equilibrium(l.q, rho_set, u0, u1, u2) + f_ref - equilibrium(l.q, rho, u0, u1, u2) - kW[l.q]);
   }
-}
-
-/// Non-temporal store: the new lattice is written once and read only at the next step, so
-/// bypassing the caches saves the read-for-ownership of each line (a third of the traffic).
-inline void stream_store(double* p, double v) {
-  long long bits;
-  std::memcpy(&bits, &v, sizeof bits);
-  _mm_stream_si64(reinterpret_cast<long long*>(p), bits);
-}
-inline void stream_store(float* p, float v) {
-  int bits;
-  std::memcpy(&bits, &v, sizeof bits);
-  _mm_stream_si32(reinterpret_cast<int*>(p), bits);
 }
 
 /// Rest state; with open faces, the density falls linearly from the inlet ghost plane to the outlet one.
@@ -179,15 +186,16 @@ void check_stability(double max_speed, double rho_min, double rho_max, long step
 
 namespace {
 
-/// What a checkpoint must share with the run that resumes it: the domain (through its pull table and
-/// open links), the storage precision and every setting that changes the history of the populations.
+/// What a checkpoint must share with the run that resumes it: the domain (through its neighbour
+/// table and open links), the storage precision and scheme, and every setting that changes the
+/// history of the populations.
 template <class T>
-std::uint64_t run_fingerprint(const FluidDomain& d, const FlowSettings& s, const HugeBuffer<std::uint32_t>& pull) {
-  const double numbers[] = {s.relaxation.omega_plus, s.relaxation.omega_minus, s.force[0], s.force[1], s.force[2],
+std::uint64_t run_fingerprint(const FluidDomain& d, const FlowSettings& s, const HugeBuffer<std::uint32_t>& table) {
+  const double numbers[] = {kLatticeLayout, s.relaxation.omega_plus, s.relaxation.omega_minus, s.force[0], s.force[1], s.force[2],
                             s.rho_inlet, s.rho_outlet, static_cast<double>(s.axis), static_cast<double>(s.check_every),
                             static_cast<double>(sizeof(T)), static_cast<double>(d.nodes())};
   std::uint64_t h = fnv1a(numbers, sizeof numbers);
-  h = fnv1a(pull.data(), pull.size() * sizeof(std::uint32_t), h);
+  h = fnv1a(table.data(), table.size() * sizeof(std::uint32_t), h);
   for (const OpenLink& l : d.open_links) {
     const std::int64_t fields[] = {l.node, l.reference, l.q, l.side};
     h = fnv1a(fields, sizeof fields, h);
@@ -221,58 +229,75 @@ void save_checkpoint(const FlowSettings& s, std::uint64_t fingerprint, long step
   write_checkpoint(s.checkpoint_path, c);
 }
 
+/// One update of every node, in place (the AA pattern of Bailey, Myre, Walsh, Lilja & Saar 2009,
+/// "Accelerating lattice Boltzmann fluid flow simulations using graphics processors", ICPP; one
+/// lattice instead of two). Step `step` even: each node reads its own slots q, collides and writes
+/// population q to its own slot opposite(q), so it touches no neighbour and needs no index. Step
+/// odd: each node reads population q from table[q][node] and writes it to table[opposite(q)][node]
+/// (see odd_step_table). In either step every slot is read and then written by one node only, so the
+/// blocks run in parallel without races and the result does not depend on the thread count.
+/// Blocks of nodes: one direction at a time into a small buffer, the collision vectorized over it,
+/// one direction at a time back (two memory streams per phase instead of 57 at once, which the
+/// hardware prefetchers cannot follow).
+template <class T>
+void update_in_place(const FluidDomain& d, const FlowSettings& s, const HugeBuffer<std::uint32_t>& table, long step, bool record,
+                     HugeBuffer<T>& h, FlowField& out) {
+  const std::size_t N = d.nodes(), blocks = (N + kBlock - 1) / kBlock;
+  const bool odd = step % 2 != 0;
+#pragma omp parallel for schedule(static)
+  for (std::size_t blk = 0; blk < blocks; ++blk) {
+    const std::size_t n0 = blk * kBlock, count = std::min(kBlock, N - n0);
+    double buf[kQ][kBlock];
+    for (int q = 0; q < kQ; ++q) {
+      const double w = kW[q];
+      if (odd) {
+        const std::uint32_t* from = &table[q * N + n0];
+        for (std::size_t i = 0; i < count; ++i) buf[q][i] = static_cast<double>(h[from[i]]) + w;
+      } else {
+        const T* from = &h[q * N + n0];
+        for (std::size_t i = 0; i < count; ++i) buf[q][i] = static_cast<double>(from[i]) + w;
+      }
+    }
+    if (record)
+      collide_block(buf, count, s.relaxation, s.force, &out.rho[n0], &out.ux[n0], &out.uy[n0], &out.uz[n0]);
+    else
+      collide_block(buf, count, s.relaxation, s.force, nullptr, nullptr, nullptr, nullptr);
+    for (int q = 0; q < kQ; ++q) {
+      const double w = kW[q];
+      if (odd) {
+        const std::uint32_t* to = &table[static_cast<std::size_t>(opposite(q)) * N + n0];
+        for (std::size_t i = 0; i < count; ++i) h[to[i]] = static_cast<T>(buf[q][i] - w);
+      } else {
+        T* to = &h[static_cast<std::size_t>(opposite(q)) * N + n0];
+        for (std::size_t i = 0; i < count; ++i) to[i] = static_cast<T>(buf[q][i] - w);
+      }
+    }
+  }
+}
+
 // Populations are stored as deviations from the rest state, h_q = f_q - w_q: for T = float that
 // keeps the small velocity-carrying part in the mantissa instead of the O(w_q) offset (the collision
 // itself runs in double). Deviations stream and bounce back like populations (w_q = w_opposite(q)).
+// Where a population lies depends on the parity of the steps done (post_collision_slot); the
+// checkpoint stores the lattice as it is, with its step.
 template <class T>
 FlowField solve_flow_stored_as(const FluidDomain& d, const FlowSettings& s) {
   const std::size_t N = d.nodes();
-  const HugeBuffer<std::uint32_t> pull = pull_table(d);
-  const std::size_t slots = kQ * N + d.open_links.size();
-  HugeBuffer<T> a(slots), b(slots);
-  // streaming stores pay off once a lattice no longer fits the caches (measured on this project's
-  // 2-core machine: 1.7x on an 80³ cell, 0.6x on a 16³ block that stays in L2)
-  const bool bypass_caches = slots * sizeof(T) > kStreamingStoreBytes;
-  initialize(d, s, a);
+  const HugeBuffer<std::uint32_t> table = odd_step_table(d);
+  HugeBuffer<T> h(kQ * N + d.open_links.size());
+  initialize(d, s, h);  // the rest state is symmetric in q and opposite(q): valid as the state after 0 steps
   FlowField out;
   out.rho.assign(N, 1.0), out.ux.assign(N, 0.0), out.uy.assign(N, 0.0), out.uz.assign(N, 0.0);
   double previous = 0;
   const bool open = !d.open_links.empty();
   const bool checkpoints = !s.checkpoint_path.empty();
-  const std::uint64_t fingerprint = checkpoints ? run_fingerprint<T>(d, s, pull) : 0;
-  if (checkpoints && s.resume) out.resumed_from = resume_from(s, fingerprint, a, previous);
+  const std::uint64_t fingerprint = checkpoints ? run_fingerprint<T>(d, s, table) : 0;
+  if (checkpoints && s.resume) out.resumed_from = resume_from(s, fingerprint, h, previous);
   auto last_save = std::chrono::steady_clock::now();
   for (out.steps = out.resumed_from + 1; out.steps <= s.max_steps; ++out.steps, ++out.steps_run) {
     const bool record = out.steps % s.check_every == 0;
-    if (open) fill_ghosts(d, s, a);
-    // Blocks of nodes: gather one direction at a time into a small buffer, collide from it, write one
-    // direction at a time. Two memory streams per phase instead of 57 at once, which the hardware
-    // prefetchers cannot follow (measured: ~2x on this machine).
-    const std::size_t blocks = (N + kBlock - 1) / kBlock;
-#pragma omp parallel for schedule(static)
-    for (std::size_t blk = 0; blk < blocks; ++blk) {
-      const std::size_t n0 = blk * kBlock, count = std::min(kBlock, N - n0);
-      double buf[kQ][kBlock];
-      for (int q = 0; q < kQ; ++q) {
-        const std::uint32_t* from = &pull[q * N + n0];
-        const double w = kW[q];
-        for (std::size_t i = 0; i < count; ++i) buf[q][i] = static_cast<double>(a[from[i]]) + w;
-      }
-      if (record)
-        collide_block(buf, count, s.relaxation, s.force, &out.rho[n0], &out.ux[n0], &out.uy[n0], &out.uz[n0]);
-      else
-        collide_block(buf, count, s.relaxation, s.force, nullptr, nullptr, nullptr, nullptr);
-      for (int q = 0; q < kQ; ++q) {
-        T* to = &b[q * N + n0];
-        const double w = kW[q];
-        if (bypass_caches)
-          for (std::size_t i = 0; i < count; ++i) stream_store(&to[i], static_cast<T>(buf[q][i] - w));
-        else
-          for (std::size_t i = 0; i < count; ++i) to[i] = static_cast<T>(buf[q][i] - w);
-      }
-    }
-    if (bypass_caches) _mm_sfence();
-    a.swap(b);
+    if (open) fill_ghosts(d, s, table, out.steps - 1, h);
+    update_in_place(d, s, table, out.steps, record, h, out);
     if (!record) continue;
     double sum[3] = {0, 0, 0}, vmax = 0, rho_min = 1e300, rho_max = -1e300;
     for (std::size_t n = 0; n < N; ++n) {
@@ -294,17 +319,17 @@ FlowField solve_flow_stored_as(const FluidDomain& d, const FlowSettings& s) {
     }
     const auto now_t = std::chrono::steady_clock::now();
     if (checkpoints && std::chrono::duration<double>(now_t - last_save).count() >= s.checkpoint_interval_s) {
-      save_checkpoint(s, fingerprint, out.steps, previous, a);
+      save_checkpoint(s, fingerprint, out.steps, previous, h);
       last_save = now_t;
     }
   }
   out.steps = std::min(out.steps, s.max_steps);
   // dissipation from the populations the next step would collide (fixed node order: deterministic)
-  if (open) fill_ghosts(d, s, a);
+  if (open) fill_ghosts(d, s, table, out.steps, h);
   out.node_dissipation.resize(N);
   for (std::size_t n = 0; n < N; ++n) {
     double f[kQ];
-    for (int q = 0; q < kQ; ++q) f[q] = static_cast<double>(a[pull[q * N + n]]) + kW[q];
+    for (int q = 0; q < kQ; ++q) f[q] = static_cast<double>(h[pre_collision_slot(table, N, out.steps, q, n)]) + kW[q];
     out.node_dissipation[n] = local_dissipation(f, s.relaxation, s.force);
     out.dissipation += out.node_dissipation[n];
   }

@@ -5,8 +5,9 @@
 // layer outside each face carries f_q = f_q^eq(ρ_set, u_ref) + (f_q - f_q^eq)(ref), ref being the
 // face node at the ghost's lateral position; the imposed pressures p = c_s² ρ act at the ghost
 // planes, n[axis] + 1 lattice spacings apart. Fused
-// pull-streaming and collision on two lattices, structure of arrays, OpenMP over blocks of nodes,
-// one branch-free gather per population (half-way bounce-back folded into the pull table), the
+// streaming and collision in place on one lattice (the AA pattern: even steps touch only the node's
+// own populations, odd steps gather from and scatter to the neighbours through one table, with
+// half-way bounce-back folded into it), structure of arrays, OpenMP over blocks of nodes, the
 // collision vectorized over each block; Guo et al. (2002) forcing split into its symmetric
 // and antisymmetric parts for TRT. Deterministic for a thread count (no reductions in the update;
 // the convergence check sums in node order).

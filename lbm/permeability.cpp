@@ -74,7 +74,7 @@ std::uint64_t permeability_memory_bytes(const PermeabilityRequest& r) {
   const std::uint64_t population = r.precision == Precision::single ? sizeof(float) : sizeof(double);
   const std::uint64_t masks = 4 * voxels;  // the image read, the request's copy, the percolating and the simulated masks
   const std::uint64_t building = masks + 8 * voxels + fluid * (8 + kQ * 4);
-  const std::uint64_t solving = masks + fluid * (2 * kQ * population + 2 * kQ * 4 + 8 + 5 * 8);
+  const std::uint64_t solving = masks + fluid * (kQ * population + 2 * kQ * 4 + 8 + 5 * 8);  // one lattice (in-place streaming)
   return std::max(building, solving);
 }
 

@@ -71,8 +71,8 @@ PermeabilityResult compute_permeability(const PermeabilityRequest& request);
 /// Peak memory compute_permeability will take for `request` (bytes), counted from the image before
 /// anything large is allocated: per voxel of the simulated domain, the image its caller read, the
 /// request's copy, the percolating mask and the simulated mask (1 byte each) and, while the lattice is built, the voxel ->
-/// node map (8); per pore voxel (every one, an upper bound on the percolating ones), two lattices of
-/// 19 populations (sizeof float or double each), the upstream and pull tables (19 × 4 bytes each), the
+/// node map (8); per pore voxel (every one, an upper bound on the percolating ones), one lattice of
+/// 19 populations (sizeof float or double each), the upstream and odd-step tables (19 × 4 bytes each), the
 /// node -> voxel map (8) and the five result fields (5 × 8). Throws nothing.
 std::uint64_t permeability_memory_bytes(const PermeabilityRequest& request);
 

@@ -39,19 +39,19 @@ void expect_same_bits(const std::vector<double>& a, const std::vector<double>& b
   ASSERT_EQ(a.size(), b.size());
   EXPECT_EQ(std::memcmp(a.data(), b.data(), a.size() * sizeof(double)), 0);
 }
-}  // namespace
 
-class CheckpointResume : public ::testing::TestWithParam<Precision> {};
-
-TEST_P(CheckpointResume, ContinuedRunEqualsUninterruptedBitForBit) {
+/// Runs `whole_steps` steps in one go and as `first_steps` then the rest from a checkpoint (one at
+/// every check), and expects the two results to share every bit.
+void expect_resume_matches(Precision precision, long check_every, long first_steps, long whole_steps) {
   const auto path = temp_file("ck");
   std::filesystem::remove(path);
-  PermeabilityRequest whole = random_request(GetParam());
-  whole.max_steps = 600;
+  PermeabilityRequest whole = random_request(precision);
+  whole.check_every = check_every;
+  whole.max_steps = whole_steps;
   const PermeabilityResult reference = compute_permeability(whole);
 
-  PermeabilityRequest first = whole;  // "killed" after 300 steps, a checkpoint at every check
-  first.max_steps = 300;
+  PermeabilityRequest first = whole;  // "killed" after first_steps, a checkpoint at every check
+  first.max_steps = first_steps;
   first.checkpoint = path.string();
   first.checkpoint_interval_s = 0;
   (void)compute_permeability(first);
@@ -61,8 +61,8 @@ TEST_P(CheckpointResume, ContinuedRunEqualsUninterruptedBitForBit) {
   second.checkpoint = path.string();
   second.resume = true;
   const PermeabilityResult resumed = compute_permeability(second);
-  EXPECT_EQ(resumed.flow.resumed_from, 300);
-  EXPECT_EQ(resumed.flow.steps_run, 300);
+  EXPECT_EQ(resumed.flow.resumed_from, first_steps);
+  EXPECT_EQ(resumed.flow.steps_run, whole_steps - first_steps);
   EXPECT_EQ(resumed.steps, reference.steps);
   EXPECT_EQ(std::memcmp(&resumed.k, &reference.k, sizeof(double)), 0) << resumed.k << " vs " << reference.k;
   EXPECT_EQ(resumed.relative_change, reference.relative_change);
@@ -71,6 +71,15 @@ TEST_P(CheckpointResume, ContinuedRunEqualsUninterruptedBitForBit) {
   expect_same_bits(resumed.flow.rho, reference.flow.rho);
   std::filesystem::remove(path);
 }
+}  // namespace
+
+class CheckpointResume : public ::testing::TestWithParam<Precision> {};
+
+TEST_P(CheckpointResume, ContinuedRunEqualsUninterruptedBitForBit) { expect_resume_matches(GetParam(), 50, 300, 600); }
+
+// In-place streaming leaves the populations in other slots after an odd step than after an even
+// one: a checkpoint written after an odd number of steps must resume as exactly.
+TEST_P(CheckpointResume, ContinuedFromAnOddStepEqualsUninterruptedBitForBit) { expect_resume_matches(GetParam(), 25, 275, 550); }
 
 INSTANTIATE_TEST_SUITE_P(Storage, CheckpointResume, ::testing::Values(Precision::double_, Precision::single));
 
