@@ -1,9 +1,10 @@
 // LBM throughput against the machine's memory bandwidth, one run: a STREAM triad (McCalpin) and
 // the D3Q19 update on given images, each with the thread count of OMP_NUM_THREADS.
 // Usage: bench_lbm --case=NAME,IMG.mhd[,AXIS] [...] [Google Benchmark flags]
-// Roofline: the update streams, per fluid node, 19 populations in and 19 out (8 B each in double,
-// 4 B in float; the solver writes lattices beyond 8 MiB with streaming stores, so no write-allocate)
-// and 19 pull indices (4 B): 19·(2·8 + 4) = 380 B in double, 19·(2·4 + 4) = 228 B in float.
+// Roofline: the floor of any scheme is 19 populations read and written once per fluid-node update,
+// 19·2·8 = 304 B in double, 152 B in float. The in-place (AA) update moves that on even steps and
+// 19 neighbour indices (4 B) more on odd ones: 342 B in double, 190 B in float on average
+// (bench/run_lbm_bench.sh prints both fractions).
 #include <omp.h>
 
 #include <string>

@@ -20,9 +20,10 @@ done
 /usr/bin/python3 - "$out" <<'PY'
 import json, sys
 out = sys.argv[1]
-bytes_per_update = {"double": 19 * (2 * 8 + 4), "float": 19 * (2 * 4 + 4)}
-print("| threads | STREAM triad GB/s | image | fluid nodes | precision | MFLUPS (TRT) | roofline MFLUPS | fraction |")
-print("|---|---|---|---|---|---|---|---|")
+floor_bytes = {"double": 19 * 2 * 8, "float": 19 * 2 * 4}  # populations read and written once
+scheme_bytes = {p: b + 19 * 4 / 2 for p, b in floor_bytes.items()}  # + the indices of every other (odd) step
+print("| threads | STREAM triad GB/s | image | fluid nodes | precision | MFLUPS (TRT) | floor MFLUPS | of floor | GB/s moved | of triad |")
+print("|---|---|---|---|---|---|---|---|---|---|")
 for t in (1, 2):
     rows = {b["run_name"].replace("/real_time", ""): b for b in json.load(open(f"{out}/lbm_t{t}.json"))["benchmarks"]
             if b.get("aggregate_name") == "median"}
@@ -30,8 +31,11 @@ for t in (1, 2):
     for case in ("cell", "block"):
         for prec in ("double", "float"):
             r = rows[f"lbm/trt_{prec}/{case}"]
-            roof = bw * 1e9 / bytes_per_update[prec] / 1e6
-            print(f"| {t} | {bw:.1f} | {case} | {r['fluid_nodes']:.0f} | {prec} | {r['MFLUPS']:.1f} | {roof:.1f} | {r['MFLUPS'] / roof:.0%} |")
-print("\nRoofline: bytes per fluid-node update = 19 populations read + 19 written (streaming stores, no"
-      " write-allocate) + 19 4-byte pull indices (380 B double, 228 B float); medians of 5.")
+            roof = bw * 1e9 / floor_bytes[prec] / 1e6
+            moved = r['MFLUPS'] * 1e6 * scheme_bytes[prec] / 1e9
+            print(f"| {t} | {bw:.1f} | {case} | {r['fluid_nodes']:.0f} | {prec} | {r['MFLUPS']:.1f} | {roof:.1f} | {r['MFLUPS'] / roof:.0%} |"
+                  f" {moved:.1f} | {moved / bw:.0%} |")
+print("\nFloor: 19 populations read and written once per fluid-node update (304 B double, 152 B float) at the"
+      " triad bandwidth. The in-place (AA) scheme moves 342 B / 190 B on average (19 4-byte neighbour"
+      " indices on odd steps); 'GB/s moved' counts those. Medians of 5.")
 PY

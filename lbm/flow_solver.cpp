@@ -88,7 +88,7 @@ double local_dissipation(const double (&f)[kQ], const Relaxation& r, const std::
 /// TRT collision (BGK when ω+ = ω-) with Guo forcing on a block of nodes held as buf[q][i]: every
 /// operation is a loop over i, which the compiler vectorizes. Writes the moments when asked.
 #if defined(__GNUC__) && defined(__x86_64__) && !defined(__clang__)
-__attribute__((target_clones("avx2", "default")))
+__attribute__((target_clones("arch=x86-64-v4", "avx2", "default")))
 #endif
 void collide_block(double (&buf)[kQ][kBlock], std::size_t count, const Relaxation& r, const std::array<double, 3>& F,
                    double* rho_out, double* ux_out, double* uy_out, double* uz_out) {
@@ -129,29 +129,74 @@ void collide_block(double (&buf)[kQ][kBlock], std::size_t count, const Relaxatio
   }
 }
 
-/// Ghost populations of the open faces from the post-collision populations of `steps_done` steps.
-/// Storage holds deviations from the rest state, h_q = f_q - w_q (see solve_flow_stored_as). Where
-/// the next step reads them: an odd step reads the ghost slots through the table; an even step
-/// reads each open link's own slot q of its node, which no post-collision population occupies after
-/// an odd step, so writing it cannot race with another link's reads.
+/// The face nodes the open links take their ghost states from, each once (a face node serves ~5
+/// links), with their post-collision state (ρ, u and the 19 populations, refreshed by the update
+/// itself while a block is in the cache: gathering them afterwards from 19 strided arrays cost a
+/// fifth of the step on the 80³ cell).
+struct GhostReferences {
+  static constexpr std::size_t kStride = 4 + kQ;  // ρ, u0, u1, u2, f_0 … f_18
+  std::vector<std::int32_t> nodes;           // ascending
+  std::vector<std::int32_t> of_link;         // open link -> index in `nodes`
+  std::vector<std::size_t> first_of_block;   // block -> first index in `nodes` at or after the block's first node
+  std::vector<double> state;                 // kStride values per reference node
+};
+
+GhostReferences ghost_references(const FluidDomain& d) {
+  GhostReferences r;
+  for (const OpenLink& l : d.open_links) r.nodes.push_back(l.reference);
+  std::sort(r.nodes.begin(), r.nodes.end());
+  r.nodes.erase(std::unique(r.nodes.begin(), r.nodes.end()), r.nodes.end());
+  for (const OpenLink& l : d.open_links)
+    r.of_link.push_back(static_cast<std::int32_t>(std::lower_bound(r.nodes.begin(), r.nodes.end(), l.reference) - r.nodes.begin()));
+  const std::size_t blocks = (d.nodes() + kBlock - 1) / kBlock;
+  for (std::size_t blk = 0; blk <= blocks; ++blk)
+    r.first_of_block.push_back(static_cast<std::size_t>(
+        std::lower_bound(r.nodes.begin(), r.nodes.end(), static_cast<std::int64_t>(blk * kBlock)) - r.nodes.begin()));
+  r.state.resize(GhostReferences::kStride * r.nodes.size());
+  return r;
+}
+
+/// Records one reference node's post-collision state from the values `population(q)` (as stored,
+/// deviations h_q; the sums run in q order, so both callers give the same bits).
+template <class Population>
+void record_reference_state(double* state, Population population) {
+  double rho = 0, j0 = 0, j1 = 0, j2 = 0;
+  for (int q = 0; q < kQ; ++q) {
+    const double v = population(q) + kW[q];
+    rho += v, j0 += v * kC[q][0], j1 += v * kC[q][1], j2 += v * kC[q][2];
+    state[4 + q] = v;
+  }
+  state[0] = rho, state[1] = j0 / rho, state[2] = j1 / rho, state[3] = j2 / rho;
+}
+
+/// The reference states read from the lattice after `steps_done` steps (at the start of a run or a
+/// resume; afterwards the update keeps them).
 template <class T>
-void fill_ghosts(const FluidDomain& d, const FlowSettings& s, const HugeBuffer<std::uint32_t>& table, long steps_done, HugeBuffer<T>& h) {
+void reference_states_from_lattice(const HugeBuffer<std::uint32_t>& table, std::size_t N, long steps_done, const HugeBuffer<T>& h,
+                                   GhostReferences& refs) {
+  for (std::size_t r = 0; r < refs.nodes.size(); ++r) {
+    const auto ref = static_cast<std::size_t>(refs.nodes[r]);
+    record_reference_state(&refs.state[GhostReferences::kStride * r],
+                           [&](int q) { return static_cast<double>(h[post_collision_slot(table, N, steps_done, q, ref)]); });
+  }
+}
+
+/// Ghost populations of the open faces, f_q = f_q^eq(ρ_set, u_ref) + f_q(ref) - f_q^eq(ρ_ref, u_ref),
+/// from the reference nodes' post-collision states after `steps_done` steps. Storage holds
+/// deviations from the rest state, h_q = f_q - w_q (see solve_flow_stored_as). Where the next step
+/// reads them: an odd step reads the ghost slots through the table; an even step reads each open
+/// link's own slot q of its node, which no post-collision population occupies after an odd step.
+template <class T>
+void fill_ghosts(const FluidDomain& d, const FlowSettings& s, long steps_done, const GhostReferences& refs, HugeBuffer<T>& h) {
   const std::size_t N = d.nodes();
   const auto links = static_cast<std::int64_t>(d.open_links.size());
 #pragma omp parallel for schedule(static)
   for (std::int64_t g = 0; g < links; ++g) {
     const OpenLink& l = d.open_links[static_cast<std::size_t>(g)];
-    const auto ref = static_cast<std::size_t>(l.reference);
-    double rho = 0, j0 = 0, j1 = 0, j2 = 0, f_ref = 0;
-    for (int q = 0; q < kQ; ++q) {
-      const double v = static_cast<double>(h[post_collision_slot(table, N, steps_done, q, ref)]) + kW[q];
-      rho += v, j0 += v * kC[q][0], j1 += v * kC[q][1], j2 += v * kC[q][2];
-      if (q == l.q) f_ref = v;
-    }
-    const double u0 = j0 / rho, u1 = j1 / rho, u2 = j2 / rho;
+    const double* m = &refs.state[GhostReferences::kStride * static_cast<std::size_t>(refs.of_link[static_cast<std::size_t>(g)])];
     const double rho_set = l.side == 0 ? s.rho_inlet : s.rho_outlet;
     const std::size_t slot = steps_done % 2 == 0 ? kQ * N + static_cast<std::size_t>(g) : l.q * N + static_cast<std::size_t>(l.node);
-    h[slot] = static_cast<T>(equilibrium(l.q, rho_set, u0, u1, u2) + f_ref - equilibrium(l.q, rho, u0, u1, u2) - kW[l.q]);
+    h[slot] = static_cast<T>(equilibrium(l.q, rho_set, m[1], m[2], m[3]) + m[4 + l.q] - equilibrium(l.q, m[0], m[1], m[2], m[3]) - kW[l.q]);
   }
 }
 
@@ -229,6 +274,24 @@ void save_checkpoint(const FlowSettings& s, std::uint64_t fingerprint, long step
   write_checkpoint(s.checkpoint_path, c);
 }
 
+/// Asks for the next block's populations (and, on odd steps, its neighbour indices) ahead of use:
+/// the 19 + 19 streams of a block outnumber what the hardware prefetchers follow.
+template <class T>
+inline void prefetch_block(const HugeBuffer<std::uint32_t>& table, const HugeBuffer<T>& h, std::size_t N, std::size_t n0, std::size_t count, bool odd) {
+  constexpr std::size_t per_line = 64 / sizeof(T);
+  for (int q = 0; q < kQ; ++q) {
+    if (odd) {
+      // the indices two blocks ahead, the populations they point to one block ahead
+      const std::uint32_t* from = &table[q * N + n0];
+      if (n0 + 2 * kBlock < N)
+        for (std::size_t i = 0; i < kBlock; i += 16) __builtin_prefetch(&from[i + kBlock]);
+      for (std::size_t i = 0; i < count; i += per_line) __builtin_prefetch(&h[from[i]], 1);
+    } else {
+      for (std::size_t i = 0; i < count; i += per_line) __builtin_prefetch(&h[q * N + n0 + i], 1);
+    }
+  }
+}
+
 /// One update of every node, in place (the AA pattern of Bailey, Myre, Walsh, Lilja & Saar 2009,
 /// "Accelerating lattice Boltzmann fluid flow simulations using graphics processors", ICPP; one
 /// lattice instead of two). Step `step` even: each node reads its own slots q, collides and writes
@@ -241,13 +304,14 @@ void save_checkpoint(const FlowSettings& s, std::uint64_t fingerprint, long step
 /// hardware prefetchers cannot follow).
 template <class T>
 void update_in_place(const FluidDomain& d, const FlowSettings& s, const HugeBuffer<std::uint32_t>& table, long step, bool record,
-                     HugeBuffer<T>& h, FlowField& out) {
+                     HugeBuffer<T>& h, GhostReferences& refs, FlowField& out) {
   const std::size_t N = d.nodes(), blocks = (N + kBlock - 1) / kBlock;
   const bool odd = step % 2 != 0;
 #pragma omp parallel for schedule(static)
   for (std::size_t blk = 0; blk < blocks; ++blk) {
     const std::size_t n0 = blk * kBlock, count = std::min(kBlock, N - n0);
     double buf[kQ][kBlock];
+    if (blk + 1 < blocks) prefetch_block(table, h, N, n0 + kBlock, std::min(kBlock, N - n0 - kBlock), odd);
     for (int q = 0; q < kQ; ++q) {
       const double w = kW[q];
       if (odd) {
@@ -262,6 +326,10 @@ void update_in_place(const FluidDomain& d, const FlowSettings& s, const HugeBuff
       collide_block(buf, count, s.relaxation, s.force, &out.rho[n0], &out.ux[n0], &out.uy[n0], &out.uz[n0]);
     else
       collide_block(buf, count, s.relaxation, s.force, nullptr, nullptr, nullptr, nullptr);
+    for (std::size_t r = refs.first_of_block[blk]; r < refs.first_of_block[blk + 1]; ++r) {
+      const std::size_t i = static_cast<std::size_t>(refs.nodes[r]) - n0;
+      record_reference_state(&refs.state[GhostReferences::kStride * r], [&](int q) { return static_cast<double>(static_cast<T>(buf[q][i] - kW[q])); });
+    }
     for (int q = 0; q < kQ; ++q) {
       const double w = kW[q];
       if (odd) {
@@ -290,14 +358,16 @@ FlowField solve_flow_stored_as(const FluidDomain& d, const FlowSettings& s) {
   out.rho.assign(N, 1.0), out.ux.assign(N, 0.0), out.uy.assign(N, 0.0), out.uz.assign(N, 0.0);
   double previous = 0;
   const bool open = !d.open_links.empty();
+  GhostReferences refs = ghost_references(d);
   const bool checkpoints = !s.checkpoint_path.empty();
   const std::uint64_t fingerprint = checkpoints ? run_fingerprint<T>(d, s, table) : 0;
   if (checkpoints && s.resume) out.resumed_from = resume_from(s, fingerprint, h, previous);
+  reference_states_from_lattice(table, N, out.resumed_from, h, refs);
   auto last_save = std::chrono::steady_clock::now();
   for (out.steps = out.resumed_from + 1; out.steps <= s.max_steps; ++out.steps, ++out.steps_run) {
     const bool record = out.steps % s.check_every == 0;
-    if (open) fill_ghosts(d, s, table, out.steps - 1, h);
-    update_in_place(d, s, table, out.steps, record, h, out);
+    if (open) fill_ghosts(d, s, out.steps - 1, refs, h);
+    update_in_place(d, s, table, out.steps, record, h, refs, out);
     if (!record) continue;
     double sum[3] = {0, 0, 0}, vmax = 0, rho_min = 1e300, rho_max = -1e300;
     for (std::size_t n = 0; n < N; ++n) {
@@ -325,7 +395,7 @@ FlowField solve_flow_stored_as(const FluidDomain& d, const FlowSettings& s) {
   }
   out.steps = std::min(out.steps, s.max_steps);
   // dissipation from the populations the next step would collide (fixed node order: deterministic)
-  if (open) fill_ghosts(d, s, table, out.steps, h);
+  if (open) fill_ghosts(d, s, out.steps, refs, h);
   out.node_dissipation.resize(N);
   for (std::size_t n = 0; n < N; ++n) {
     double f[kQ];
