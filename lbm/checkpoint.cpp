@@ -10,7 +10,7 @@
 namespace shearperm::lbm {
 namespace {
 
-constexpr char kMagic[8] = {'S', 'P', 'L', 'B', 'M', 'C', 'K', '1'};
+constexpr char kMagic[8] = {'S', 'P', 'L', 'B', 'M', 'C', 'K', '2'};
 
 template <class V>
 void put(std::ostream& os, V v) {
@@ -35,6 +35,8 @@ void write_checkpoint(const std::filesystem::path& path, const Checkpoint& c) {
         put(os, c.element_size);
         put(os, static_cast<std::uint64_t>(c.populations.size() / c.element_size));
         os.write(reinterpret_cast<const char*>(c.populations.data()), static_cast<std::streamsize>(c.populations.size()));
+        put(os, static_cast<std::uint64_t>(c.solver_state.size()));
+        os.write(reinterpret_cast<const char*>(c.solver_state.data()), static_cast<std::streamsize>(c.solver_state.size()));
       },
       true);
 }
@@ -59,9 +61,13 @@ std::optional<Checkpoint> read_checkpoint(const std::filesystem::path& path) {
   if (count > left / c.element_size)
     throw InputError(path.string(), 0, "truncated checkpoint: " + std::to_string(count) + " populations announced, " + std::to_string(left) + " bytes follow", hint);
   c.populations.resize(static_cast<std::size_t>(count * c.element_size));
-  if (!is.read(reinterpret_cast<char*>(c.populations.data()), static_cast<std::streamsize>(c.populations.size())) ||
-      is.peek() != std::char_traits<char>::eof())
+  std::uint64_t state_bytes = 0;
+  if (!is.read(reinterpret_cast<char*>(c.populations.data()), static_cast<std::streamsize>(c.populations.size())) || !get(is, state_bytes) ||
+      state_bytes != bytes_left(is))
     throw InputError(path.string(), 0, "checkpoint size disagrees with its header (truncated or appended to)", hint);
+  c.solver_state.resize(static_cast<std::size_t>(state_bytes));
+  if (!is.read(reinterpret_cast<char*>(c.solver_state.data()), static_cast<std::streamsize>(c.solver_state.size())))
+    throw InputError(path.string(), 0, "truncated checkpoint: the solver state is cut short", hint);
   return c;
 }
 

@@ -3,8 +3,10 @@
 // the same result, bit for bit, as an uninterrupted run with the same thread count (the state is
 // the populations at a convergence check plus the value the next check compares against).
 //
-// File: "SPLBMCK1", then little-endian u64 fingerprint, i64 step, f64 previous, u64 element size,
-// u64 count, then count populations of that size. Written atomically (temporary file + rename).
+// File: "SPLBMCK2", then little-endian u64 fingerprint, i64 step, f64 previous, u64 element size,
+// u64 count, then count populations of that size, then u64 length and that many bytes of the
+// solver's further state (the mode extrapolation's history). Written atomically (temporary file +
+// rename). Format 1 (no further state) is refused.
 #include <cstdint>
 #include <filesystem>
 #include <optional>
@@ -18,6 +20,7 @@ struct Checkpoint {
   double previous = 0;            // the last convergence check's mean velocity
   std::uint64_t element_size = 0;  // 4 (float storage) or 8 (double)
   std::vector<unsigned char> populations;
+  std::vector<unsigned char> solver_state;  // opaque to the file: what flow_solver needs besides the populations
 };
 
 /// Writes `c` to `path` atomically. Throws shearperm::RuntimeError when the file cannot be written.

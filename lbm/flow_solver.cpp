@@ -13,6 +13,7 @@
 #include "lbm/checkpoint.hpp"
 #include "lbm/d3q19.hpp"
 #include "lbm/huge_buffer.hpp"
+#include "lbm/mode_extrapolation.hpp"
 
 namespace shearperm::lbm {
 namespace {
@@ -238,7 +239,8 @@ template <class T>
 std::uint64_t run_fingerprint(const FluidDomain& d, const FlowSettings& s, const HugeBuffer<std::uint32_t>& table) {
   const double numbers[] = {kLatticeLayout, s.relaxation.omega_plus, s.relaxation.omega_minus, s.force[0], s.force[1], s.force[2],
                             s.rho_inlet, s.rho_outlet, static_cast<double>(s.axis), static_cast<double>(s.check_every),
-                            static_cast<double>(sizeof(T)), static_cast<double>(d.nodes())};
+                            static_cast<double>(sizeof(T)), static_cast<double>(d.nodes()),
+                            s.extrapolate ? 1.0 : 0.0};
   std::uint64_t h = fnv1a(numbers, sizeof numbers);
   h = fnv1a(table.data(), table.size() * sizeof(std::uint32_t), h);
   for (const OpenLink& l : d.open_links) {
@@ -250,14 +252,42 @@ std::uint64_t run_fingerprint(const FluidDomain& d, const FlowSettings& s, const
 
 /// Restores `a` and the convergence state from the checkpoint at s.checkpoint_path, if any.
 /// Returns the step it was written at (0 when there is none).
+/// The mode extrapolation's state between checks: the measure's history, whether the next check
+/// may test convergence, and each node's density and velocity at the last check.
+struct Extrapolation {
+  bool on = false;
+  GeometricTail tail;
+  bool skip_test = false;  // the check after a jump compares with a state that no longer exists
+  std::vector<double> last;  // ρ, u0, u1, u2 per node
+  std::vector<unsigned char> save() const {
+    const GeometricTail::Saved t = tail.save();
+    std::vector<unsigned char> out(sizeof t + 1 + last.size() * sizeof(double));
+    std::memcpy(out.data(), &t, sizeof t);
+    out[sizeof t] = skip_test ? 1 : 0;
+    if (!last.empty()) std::memcpy(out.data() + sizeof t + 1, last.data(), last.size() * sizeof(double));
+    return out;
+  }
+  bool restore(const std::vector<unsigned char>& bytes) {
+    GeometricTail::Saved t;
+    if (bytes.size() != sizeof t + 1 + last.size() * sizeof(double)) return false;
+    std::memcpy(&t, bytes.data(), sizeof t);
+    tail.restore(t);
+    skip_test = bytes[sizeof t] != 0;
+    if (!last.empty()) std::memcpy(last.data(), bytes.data() + sizeof t + 1, last.size() * sizeof(double));
+    return true;
+  }
+};
+
 template <class T>
-long resume_from(const FlowSettings& s, std::uint64_t fingerprint, HugeBuffer<T>& a, double& previous) {
+long resume_from(const FlowSettings& s, std::uint64_t fingerprint, HugeBuffer<T>& a, double& previous, Extrapolation& x) {
   const std::optional<Checkpoint> c = read_checkpoint(s.checkpoint_path);
   if (!c) return 0;
   if (c->fingerprint != fingerprint || c->element_size != sizeof(T) || c->populations.size() != a.size() * sizeof(T))
     throw InputError(s.checkpoint_path, 0, "the checkpoint was written for another image, axis or solver settings",
                      "run with the same options, or delete the checkpoint to start afresh");
   std::memcpy(a.data(), c->populations.data(), c->populations.size());
+  if (!x.restore(c->solver_state))
+    throw InputError(s.checkpoint_path, 0, "the checkpoint's solver state does not fit this run", "delete the checkpoint to start afresh");
   if (c->step >= s.max_steps)
     throw InputError(s.checkpoint_path, 0, "the checkpoint is at step " + std::to_string(c->step) + ", not below the step limit",
                      "raise --max-steps to continue the run");
@@ -266,11 +296,12 @@ long resume_from(const FlowSettings& s, std::uint64_t fingerprint, HugeBuffer<T>
 }
 
 template <class T>
-void save_checkpoint(const FlowSettings& s, std::uint64_t fingerprint, long step, double previous, const HugeBuffer<T>& a) {
+void save_checkpoint(const FlowSettings& s, std::uint64_t fingerprint, long step, double previous, const HugeBuffer<T>& a, const Extrapolation& x) {
   Checkpoint c;
   c.fingerprint = fingerprint, c.step = step, c.previous = previous, c.element_size = sizeof(T);
   c.populations.resize(a.size() * sizeof(T));
   std::memcpy(c.populations.data(), a.data(), c.populations.size());
+  c.solver_state = x.save();
   write_checkpoint(s.checkpoint_path, c);
 }
 
@@ -343,6 +374,41 @@ void update_in_place(const FluidDomain& d, const FlowSettings& s, const HugeBuff
   }
 }
 
+/// At a check after `steps` steps: jumps the lattice along the slowest mode when the mean velocity
+/// `now` has converged geometrically over the last checks and the jump is worth more than one check
+/// (then the history starts afresh and the next check does not test convergence), and keeps each
+/// node's ρ and u (from `out`) for the next check. The jump adds factor × the change of each
+/// population's equilibrium since the last check. Returns whether it jumped.
+template <class T>
+bool jump_along_slowest_mode(Extrapolation& x, double now, double relative_change, double tolerance, const HugeBuffer<std::uint32_t>& table,
+                             long steps, const FlowField& out, HugeBuffer<T>& h) {
+  const std::size_t N = out.rho.size();
+  const double factor = x.tail.observe(now);
+  const bool jump = factor > 0 && relative_change * factor / (1 + factor) > tolerance;
+  const auto n = static_cast<std::int64_t>(N);
+  if (jump) {
+    x.tail.reset();
+    x.skip_test = true;
+#pragma omp parallel for schedule(static)
+    for (std::int64_t ii = 0; ii < n; ++ii) {
+      const auto i = static_cast<std::size_t>(ii);
+      const double* was = &x.last[4 * i];
+      for (int q = 0; q < kQ; ++q) {
+        const double change = equilibrium(q, out.rho[i], out.ux[i], out.uy[i], out.uz[i]) - equilibrium(q, was[0], was[1], was[2], was[3]);
+        T& slot = h[post_collision_slot(table, N, steps, q, i)];
+        slot = static_cast<T>(static_cast<double>(slot) + factor * change);
+      }
+    }
+  }
+#pragma omp parallel for schedule(static)
+  for (std::int64_t ii = 0; ii < n; ++ii) {
+    const auto i = static_cast<std::size_t>(ii);
+    double* keep = &x.last[4 * i];
+    keep[0] = out.rho[i], keep[1] = out.ux[i], keep[2] = out.uy[i], keep[3] = out.uz[i];
+  }
+  return jump;
+}
+
 // Populations are stored as deviations from the rest state, h_q = f_q - w_q: for T = float that
 // keeps the small velocity-carrying part in the mantissa instead of the O(w_q) offset (the collision
 // itself runs in double). Deviations stream and bounce back like populations (w_q = w_opposite(q)).
@@ -361,7 +427,10 @@ FlowField solve_flow_stored_as(const FluidDomain& d, const FlowSettings& s) {
   GhostReferences refs = ghost_references(d);
   const bool checkpoints = !s.checkpoint_path.empty();
   const std::uint64_t fingerprint = checkpoints ? run_fingerprint<T>(d, s, table) : 0;
-  if (checkpoints && s.resume) out.resumed_from = resume_from(s, fingerprint, h, previous);
+  Extrapolation extrapolation;
+  extrapolation.on = s.extrapolate;
+  if (extrapolation.on) extrapolation.last.resize(4 * N);
+  if (checkpoints && s.resume) out.resumed_from = resume_from(s, fingerprint, h, previous, extrapolation);
   reference_states_from_lattice(table, N, out.resumed_from, h, refs);
   auto last_save = std::chrono::steady_clock::now();
   for (out.steps = out.resumed_from + 1; out.steps <= s.max_steps; ++out.steps, ++out.steps_run) {
@@ -382,14 +451,19 @@ FlowField solve_flow_stored_as(const FluidDomain& d, const FlowSettings& s) {
     out.relative_change = std::abs(now - previous) / std::max(std::abs(now), 1e-300);
     previous = now;
     if (s.on_check) s.on_check(out.steps, out.relative_change);
-    if (out.relative_change < s.tolerance) {
+    if (!extrapolation.skip_test && out.relative_change < s.tolerance) {
       out.converged = true;
       ++out.steps_run;
       break;
     }
+    extrapolation.skip_test = false;
+    if (extrapolation.on && jump_along_slowest_mode(extrapolation, now, out.relative_change, s.tolerance, table, out.steps, out, h)) {
+      reference_states_from_lattice(table, N, out.steps, h, refs);
+      ++out.extrapolations;
+    }
     const auto now_t = std::chrono::steady_clock::now();
     if (checkpoints && std::chrono::duration<double>(now_t - last_save).count() >= s.checkpoint_interval_s) {
-      save_checkpoint(s, fingerprint, out.steps, previous, h);
+      save_checkpoint(s, fingerprint, out.steps, previous, h, extrapolation);
       last_save = now_t;
     }
   }

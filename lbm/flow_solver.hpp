@@ -41,6 +41,9 @@ struct FlowSettings {
   long max_steps = 200000;
   long check_every = 200;
   double tolerance = 1e-9;  // relative change of the mean velocity between checks
+  // jump along the slowest mode once the mean velocity converges geometrically
+  // (lbm/mode_extrapolation.hpp); keeps each node's ρ and u from the last check (32 B a node)
+  bool extrapolate = true;
 };
 
 struct FlowField {
@@ -50,6 +53,7 @@ struct FlowField {
   long steps_run = 0;        // steps taken by this call (fewer than `steps` after a resume)
   long resumed_from = 0;     // the checkpoint's step, 0 for a fresh start
   bool converged = false;
+  long extrapolations = 0;   // jumps along the slowest mode (mode_extrapolation.hpp)
   double relative_change = 0;
   double max_speed = 0;
   // Σ over fluid nodes of 2 ε_ij ε_ij (Eq. 14, lattice units), the strain rate taken locally from the

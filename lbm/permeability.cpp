@@ -74,7 +74,8 @@ std::uint64_t permeability_memory_bytes(const PermeabilityRequest& r) {
   const std::uint64_t population = r.precision == Precision::single ? sizeof(float) : sizeof(double);
   const std::uint64_t masks = 4 * voxels;  // the image read, the request's copy, the percolating and the simulated masks
   const std::uint64_t building = masks + 8 * voxels + fluid * (8 + kQ * 4);
-  const std::uint64_t solving = masks + fluid * (kQ * population + 2 * kQ * 4 + 8 + 5 * 8);  // one lattice (in-place streaming)
+  const std::uint64_t extrapolation = r.extrapolate ? 4 * 8 : 0;  // ρ and u of the last check
+  const std::uint64_t solving = masks + fluid * (kQ * population + 2 * kQ * 4 + 8 + 5 * 8 + extrapolation);  // one lattice (in-place streaming)
   return std::max(building, solving);
 }
 
@@ -125,6 +126,7 @@ PermeabilityResult compute_permeability(const PermeabilityRequest& r) {
   s.max_steps = r.max_steps;
   s.check_every = r.check_every;
   s.tolerance = r.tolerance;
+  s.extrapolate = r.extrapolate;
   s.on_check = r.on_check;
   s.checkpoint_path = r.checkpoint;
   s.checkpoint_interval_s = r.checkpoint_interval_s;

@@ -32,6 +32,7 @@ struct PermeabilityRequest {
   long max_steps = 100000;
   long check_every = 100;
   double tolerance = 1e-6;          // relative change of k between checks
+  bool extrapolate = true;          // jumps along the slowest mode (FlowSettings::extrapolate)
   std::function<void(long, double)> on_check;  // progress: (step, relative change) at each check
   std::string checkpoint;               // checkpoint file ("" none), see FlowSettings
   double checkpoint_interval_s = 60;
@@ -73,7 +74,8 @@ PermeabilityResult compute_permeability(const PermeabilityRequest& request);
 /// request's copy, the percolating mask and the simulated mask (1 byte each) and, while the lattice is built, the voxel ->
 /// node map (8); per pore voxel (every one, an upper bound on the percolating ones), one lattice of
 /// 19 populations (sizeof float or double each), the upstream and odd-step tables (19 × 4 bytes each), the
-/// node -> voxel map (8) and the five result fields (5 × 8). Throws nothing.
+/// node -> voxel map (8), the five result fields (5 × 8) and, when extrapolating, the last check's
+/// ρ and u (4 × 8). Throws nothing.
 std::uint64_t permeability_memory_bytes(const PermeabilityRequest& request);
 
 /// Darcy (1 darcy = 9.869233e-13 m²).

@@ -38,6 +38,7 @@ Subcommand add_perm(CLI::App& root, const GlobalOptions& global) {
   cmd->add_option("--tol", r.tolerance, "converged when k changes by less than this between checks")->capture_default_str();
   cmd->add_option("--check-every", r.check_every, "steps between convergence checks")->capture_default_str();
   cmd->add_option("--max-steps", r.max_steps, "step limit")->capture_default_str();
+  cmd->add_flag("!--no-extrapolation", r.extrapolate, "do not jump along the slowest mode of the approach to steady state");
   cmd->add_option("--checkpoint", r.checkpoint, "write the solver state here (atomically) during the run, for --resume");
   cmd->add_option("--checkpoint-every", r.checkpoint_interval_s, "seconds of wall time between checkpoints")->capture_default_str()
       ->check(CLI::NonNegativeNumber);
@@ -92,6 +93,7 @@ Subcommand add_perm(CLI::App& root, const GlobalOptions& global) {
                {"converged", res.converged},
                {"steps", res.steps},
                {"resumed_from", res.flow.resumed_from},
+               {"extrapolations", res.flow.extrapolations},
                {"relative_change", res.relative_change},
                {"porosity", res.porosity},
                {"percolating_porosity", res.percolating_porosity},
