@@ -250,8 +250,6 @@ std::uint64_t run_fingerprint(const FluidDomain& d, const FlowSettings& s, const
   return h;
 }
 
-/// Restores `a` and the convergence state from the checkpoint at s.checkpoint_path, if any.
-/// Returns the step it was written at (0 when there is none).
 /// The mode extrapolation's state between checks: the measure's history, whether the next check
 /// may test convergence, and each node's density and velocity at the last check.
 struct Extrapolation {
@@ -278,6 +276,8 @@ struct Extrapolation {
   }
 };
 
+/// Restores `a`, the convergence state and the extrapolation's history from the checkpoint at
+/// s.checkpoint_path, if any. Returns the step it was written at (0 when there is none).
 template <class T>
 long resume_from(const FlowSettings& s, std::uint64_t fingerprint, HugeBuffer<T>& a, double& previous, Extrapolation& x) {
   const std::optional<Checkpoint> c = read_checkpoint(s.checkpoint_path);
