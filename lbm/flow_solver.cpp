@@ -19,9 +19,6 @@ namespace shearperm::lbm {
 namespace {
 
 constexpr std::size_t kBlock = 128;  // nodes per block of the update
-// the storage scheme, part of a checkpoint's fingerprint: 2 is the in-place AA layout (1, two
-// lattices, wrote populations in their natural slots and cannot be resumed by this code)
-constexpr double kLatticeLayout = 2;
 
 /// The neighbour table of the odd steps of the AA pattern (see solve_flow_stored_as): for each
 /// (q, node), the slot population q is read from, which is slot opposite(q) of the upstream node, or
@@ -233,11 +230,11 @@ void check_stability(double max_speed, double rho_min, double rho_max, long step
 namespace {
 
 /// What a checkpoint must share with the run that resumes it: the domain (through its neighbour
-/// table and open links), the storage precision and scheme, and every setting that changes the
+/// table and open links), the storage precision and every setting that changes the
 /// history of the populations.
 template <class T>
 std::uint64_t run_fingerprint(const FluidDomain& d, const FlowSettings& s, const HugeBuffer<std::uint32_t>& table) {
-  const double numbers[] = {kLatticeLayout, s.relaxation.omega_plus, s.relaxation.omega_minus, s.force[0], s.force[1], s.force[2],
+  const double numbers[] = {s.relaxation.omega_plus, s.relaxation.omega_minus, s.force[0], s.force[1], s.force[2],
                             s.rho_inlet, s.rho_outlet, static_cast<double>(s.axis), static_cast<double>(s.check_every),
                             static_cast<double>(sizeof(T)), static_cast<double>(d.nodes()),
                             s.extrapolate ? 1.0 : 0.0};
@@ -253,12 +250,11 @@ std::uint64_t run_fingerprint(const FluidDomain& d, const FlowSettings& s, const
 /// The mode extrapolation's state between checks: the measure's history, whether the next check
 /// may test convergence, and each node's density and velocity at the last check.
 struct Extrapolation {
-  bool on = false;
   GeometricTail tail;
   bool skip_test = false;  // the check after a jump compares with a state that no longer exists
-  std::vector<double> last;  // ρ, u0, u1, u2 per node
+  std::vector<double> last;  // ρ, u0, u1, u2 per node; empty when the extrapolation is off
   std::vector<unsigned char> save() const {
-    const GeometricTail::Saved t = tail.save();
+    const GeometricTail::State& t = tail.state();
     std::vector<unsigned char> out(sizeof t + 1 + last.size() * sizeof(double));
     std::memcpy(out.data(), &t, sizeof t);
     out[sizeof t] = skip_test ? 1 : 0;
@@ -266,7 +262,7 @@ struct Extrapolation {
     return out;
   }
   bool restore(const std::vector<unsigned char>& bytes) {
-    GeometricTail::Saved t;
+    GeometricTail::State t;
     if (bytes.size() != sizeof t + 1 + last.size() * sizeof(double)) return false;
     std::memcpy(&t, bytes.data(), sizeof t);
     tail.restore(t);
@@ -428,8 +424,7 @@ FlowField solve_flow_stored_as(const FluidDomain& d, const FlowSettings& s) {
   const bool checkpoints = !s.checkpoint_path.empty();
   const std::uint64_t fingerprint = checkpoints ? run_fingerprint<T>(d, s, table) : 0;
   Extrapolation extrapolation;
-  extrapolation.on = s.extrapolate;
-  if (extrapolation.on) extrapolation.last.resize(4 * N);
+  if (s.extrapolate) extrapolation.last.resize(4 * N);
   if (checkpoints && s.resume) out.resumed_from = resume_from(s, fingerprint, h, previous, extrapolation);
   reference_states_from_lattice(table, N, out.resumed_from, h, refs);
   auto last_save = std::chrono::steady_clock::now();
@@ -457,7 +452,7 @@ FlowField solve_flow_stored_as(const FluidDomain& d, const FlowSettings& s) {
       break;
     }
     extrapolation.skip_test = false;
-    if (extrapolation.on && jump_along_slowest_mode(extrapolation, now, out.relative_change, s.tolerance, table, out.steps, out, h)) {
+    if (s.extrapolate && jump_along_slowest_mode(extrapolation, now, out.relative_change, s.tolerance, table, out.steps, out, h)) {
       reference_states_from_lattice(table, N, out.steps, h, refs);
       ++out.extrapolations;
     }

@@ -28,51 +28,40 @@ struct ExtrapolationRule {
 /// The ratio history of one scalar measure of the state (the mean velocity along the flow).
 class GeometricTail {
  public:
-  /// Records the measure at a check; returns the factor r/(1 - r) to jump by, or 0 for no jump.
-  double observe(double value) {
-    if (have_value_) {
-      const double change = value - value_;
-      if (have_change_ && change_ != 0) push_ratio(change / change_);
-      change_ = change, have_change_ = true;
-    }
-    value_ = value, have_value_ = true;
-    if (ratios_ < ExtrapolationRule::kAgreeing) return 0;
-    for (int i = 0; i < ExtrapolationRule::kAgreeing; ++i)
-      if (!(ratio_[i] > 0 && ratio_[i] <= ExtrapolationRule::kMaxRatio) ||
-          std::abs(ratio_[i] - ratio_[0]) > ExtrapolationRule::kRatioSpread * ratio_[0])
-        return 0;
-    return ratio_[0] / (1 - ratio_[0]);
-  }
-  /// The predicted limit of the measure after a jump by `factor` (the last value plus factor × its change).
-  double limit(double factor) const { return value_ + factor * change_; }
-  /// Forgets the history (after a jump the changes start afresh).
-  void reset() { *this = GeometricTail{}; }
-
-  // the state, for checkpoints
-  struct Saved {
-    double value = 0, change = 0, ratio[ExtrapolationRule::kAgreeing] = {};
+  /// Everything the history holds (a plain struct, so that a checkpoint can store it as bytes).
+  struct State {
+    double value = 0, change = 0, ratio[ExtrapolationRule::kAgreeing] = {};  // ratio[0] the latest
     int ratios = 0;
     bool have_value = false, have_change = false;
   };
-  Saved save() const {
-    Saved s{value_, change_, {}, ratios_, have_value_, have_change_};
-    for (int i = 0; i < ExtrapolationRule::kAgreeing; ++i) s.ratio[i] = ratio_[i];
-    return s;
+
+  /// Records the measure at a check; returns the factor r/(1 - r) to jump by, or 0 for no jump.
+  double observe(double value) {
+    if (s_.have_value) {
+      const double change = value - s_.value;
+      if (s_.have_change && s_.change != 0) push_ratio(change / s_.change);
+      s_.change = change, s_.have_change = true;
+    }
+    s_.value = value, s_.have_value = true;
+    if (s_.ratios < ExtrapolationRule::kAgreeing) return 0;
+    for (const double r : s_.ratio)
+      if (!(r > 0 && r <= ExtrapolationRule::kMaxRatio) || std::abs(r - s_.ratio[0]) > ExtrapolationRule::kRatioSpread * s_.ratio[0]) return 0;
+    return s_.ratio[0] / (1 - s_.ratio[0]);
   }
-  void restore(const Saved& s) {
-    value_ = s.value, change_ = s.change, ratios_ = s.ratios, have_value_ = s.have_value, have_change_ = s.have_change;
-    for (int i = 0; i < ExtrapolationRule::kAgreeing; ++i) ratio_[i] = s.ratio[i];
-  }
+  /// The predicted limit of the measure after a jump by `factor` (the last value plus factor × its change).
+  double limit(double factor) const { return s_.value + factor * s_.change; }
+  /// Forgets the history (after a jump the changes start afresh).
+  void reset() { s_ = State{}; }
+  const State& state() const { return s_; }
+  void restore(const State& s) { s_ = s; }
 
  private:
   void push_ratio(double r) {
-    for (int i = ExtrapolationRule::kAgreeing - 1; i > 0; --i) ratio_[i] = ratio_[i - 1];
-    ratio_[0] = r;
-    if (ratios_ < ExtrapolationRule::kAgreeing) ++ratios_;
+    for (int i = ExtrapolationRule::kAgreeing - 1; i > 0; --i) s_.ratio[i] = s_.ratio[i - 1];
+    s_.ratio[0] = r;
+    if (s_.ratios < ExtrapolationRule::kAgreeing) ++s_.ratios;
   }
-  double value_ = 0, change_ = 0, ratio_[ExtrapolationRule::kAgreeing] = {};
-  int ratios_ = 0;
-  bool have_value_ = false, have_change_ = false;
+  State s_;
 };
 
 }  // namespace shearperm::lbm
