@@ -1,7 +1,6 @@
 # shearperm_dem: in-house DEM (Hertz-Mindlin / Thornton-Randall contacts, leap-frog, periodic cell).
 # Depends on core only (docs/architecture.md).
 add_library(shearperm_dem
-  contact_law.cpp
   material.cpp
   equilibrium.cpp
   packing.cpp

@@ -1,6 +1,6 @@
 #pragma once
 // Coulomb's limit on the tangential force, |f_t| ≤ μ f_n. (The work sliding dissipates is booked by
-// the contact law, from the spring's work; see contact_law.cpp.)
+// the contact law, from the spring's work; see contact_law.hpp.)
 #include <cmath>
 
 #include "dem/vec.hpp"

@@ -66,9 +66,9 @@ World::World(Particles particles, std::vector<Material> materials, std::vector<P
     if (!(pl.normal.norm() > 0)) throw std::invalid_argument("plane normal must be non-zero");
     pl.normal.normalize();
   }
-  mixed_.assign(materials_.size(), std::vector<PairParameters>(materials_.size()));
+  mixed_.resize(materials_.size() * materials_.size());
   for (std::size_t a = 0; a < materials_.size(); ++a)
-    for (std::size_t b = 0; b < materials_.size(); ++b) mixed_[a][b] = mix(materials_[a], materials_[b]);
+    for (std::size_t b = 0; b < materials_.size(); ++b) mixed_[a * materials_.size() + b] = mix(materials_[a], materials_[b]);
   plane_mixed_.assign(planes_.size(), std::vector<PairParameters>(materials_.size()));
   for (std::size_t k = 0; k < planes_.size(); ++k)
     for (std::size_t b = 0; b < materials_.size(); ++b) plane_mixed_[k][b] = mix(materials_.at(static_cast<std::size_t>(planes_[k].material)), materials_[b]);
@@ -220,6 +220,13 @@ void record(ContactHistory& h, double overlap, double normal_force, double time,
   h.max_normal_force = std::max(h.max_normal_force, normal_force);
 }
 
+/// One contact's share of the cell's affine virial: the elastic force on j (Hertz along the normal,
+/// minus the stored tangential force, which acts on i) times the branch, component by component.
+/// The dashpots are left out: they act on the grains' own (non-affine) motion.
+Vec3 affine_term(const Vec3& branch, const Vec3& normal, double hertz_force, const ContactState& st) {
+  return (hertz_force * normal - st.tangential_force).cwiseProduct(branch);
+}
+
 void release(ContactState& st, ThorntonRandallState* tr) {
   st = ContactState{};
   if (tr) *tr = ThorntonRandallState{};
@@ -250,6 +257,8 @@ void World::compute_forces(double ds_dt) {
   }
   std::vector<double> friction(static_cast<std::size_t>(threads), 0.0), viscous(static_cast<std::size_t>(threads), 0.0),
       elastic(static_cast<std::size_t>(threads), 0.0);
+  std::vector<Vec3> virial(static_cast<std::size_t>(threads), Vec3::Zero());
+  const bool reduced_damping_mass = s_.damping_mass == DampingMass::reduced;
   const auto pairs = static_cast<std::int64_t>(pairs_.size());
   const double time_now = time_;
   // record the contact time as one dt per step in contact (the first force evaluation only starts it)
@@ -260,6 +269,7 @@ void World::compute_forces(double ds_dt) {
     std::vector<Vec3>& fo = direct ? p_.force : f[tid];
     std::vector<Vec3>& to = direct ? p_.torque : t[tid];
     double friction_sum = 0, viscous_sum = 0, elastic_sum = 0;  // thread-local: no false sharing
+    Vec3 virial_sum = Vec3::Zero();
 #pragma omp for schedule(static)
     for (std::int64_t k = 0; k < pairs; ++k) {
       const PairIndex pr = pairs_[static_cast<std::size_t>(k)];
@@ -278,8 +288,8 @@ void World::compute_forces(double ds_dt) {
       ContactInputs in{g,
                        relative_velocity(p_.velocity[i], p_.angular_velocity[i], g.arm_i, p_.velocity[j], p_.angular_velocity[j], g.arm_j),
                        2 * reduced(p_.radius[i], p_.radius[j]),
-                       s_.damping_mass == DampingMass::reduced ? reduced(p_.mass[i], p_.mass[j]) : std::min(p_.mass[i], p_.mass[j]),
-                       mixed_[static_cast<std::size_t>(p_.material[i])][static_cast<std::size_t>(p_.material[j])],
+                       reduced_damping_mass ? reduced(p_.mass[i], p_.mass[j]) : std::min(p_.mass[i], p_.mass[j]),
+                       pair_parameters(i, j),
                        ds_dt,
                        s_.tangential,
                        s_.damping};
@@ -289,6 +299,7 @@ void World::compute_forces(double ds_dt) {
       fo[i] += cf.on_i, fo[j] -= cf.on_i;
       to[i] += g.arm_i.cross(cf.on_i), to[j] -= g.arm_j.cross(cf.on_i);
       friction_sum += cf.friction_work, viscous_sum += cf.viscous_work, elastic_sum += cf.elastic_energy;
+      virial_sum += affine_term(d, g.normal, cf.hertz_force, st);
     }
     // planes: each particle's own entries, no write conflicts
 #pragma omp for schedule(static)
@@ -318,7 +329,7 @@ void World::compute_forces(double ds_dt) {
         friction_sum += cf.friction_work, viscous_sum += cf.viscous_work, elastic_sum += cf.elastic_energy;
       }
     }
-    friction[tid] = friction_sum, viscous[tid] = viscous_sum, elastic[tid] = elastic_sum;
+    friction[tid] = friction_sum, viscous[tid] = viscous_sum, elastic[tid] = elastic_sum, virial[tid] = virial_sum;
   }
   double el = 0;
 #pragma omp parallel for schedule(static) if (parallel_worthwhile())
@@ -334,6 +345,22 @@ void World::compute_forces(double ds_dt) {
   for (int th = 0; th < threads; ++th)
     energy_.friction += friction[static_cast<std::size_t>(th)], energy_.viscous += viscous[static_cast<std::size_t>(th)], el += elastic[static_cast<std::size_t>(th)];
   energy_.elastic = el;
+  affine_virial_ = Vec3::Zero();
+  for (const Vec3& v : virial) affine_virial_ += v;
+}
+
+Vec3 World::affine_virial() const {
+  // the pair loop's sum, in its order and over its threads' split (ordered_sum's static schedule)
+  return ordered_sum<Vec3>(pairs_.size(), parallel_worthwhile(), [&](std::size_t k) {
+    const ContactState& st = pair_state_[k];
+    if (!st.touching) return Vec3(Vec3::Zero());
+    const auto i = static_cast<std::size_t>(pairs_[k].i), j = static_cast<std::size_t>(pairs_[k].j);
+    const Vec3 d = box_.minimum_image_wrapped(p_.position[j] - p_.position[i]);
+    const ContactGeometry g = sphere_sphere(p_.position[i], p_.radius[i], p_.position[i] + d, p_.radius[j]);
+    const double root = std::sqrt(2 * reduced(p_.radius[i], p_.radius[j]) * g.overlap);
+    const HertzNormal h = hertz_normal(g.overlap, 2 * reduced(p_.radius[i], p_.radius[j]), pair_parameters(i, j).e_star, root);
+    return affine_term(d, g.normal, h.force, st);
+  });
 }
 
 void World::integrate() {
@@ -388,19 +415,10 @@ void World::integrate() {
 void World::deform_box() {
   if (box_rate_.isZero()) return;
   const Vec3 factor = Vec3::Ones() + dt_ * box_rate_;
-  // the work the moving faces do on the contacts: -Σ F_j·Δl, Δl the affine change of each branch
-  const double work = ordered_sum(pairs_.size(), parallel_worthwhile(), [&](std::size_t k) {
-    const ContactState& st = pair_state_[k];
-    if (!st.touching) return 0.0;
-    const auto i = static_cast<std::size_t>(pairs_[k].i), j = static_cast<std::size_t>(pairs_[k].j);
-    const Vec3 l = box_.minimum_image_wrapped(p_.position[j] - p_.position[i]);
-    // the elastic force only: the dashpots act on the grains' own (non-affine) motion
-    const double overlap = p_.radius[i] + p_.radius[j] - l.norm();
-    const HertzNormal h = hertz_normal(overlap, 2 * reduced(p_.radius[i], p_.radius[j]),
-                                       mixed_[static_cast<std::size_t>(p_.material[i])][static_cast<std::size_t>(p_.material[j])].e_star);
-    const Vec3 force_on_j = h.force * l.normalized() - st.tangential_force;
-    return -force_on_j.dot(l.cwiseProduct(factor - Vec3::Ones()));
-  });
+  // the work the moving faces do on the contacts, -Σ F_j·Δl with Δl = (factor - 1) ⊙ l the affine
+  // change of each branch, from the elastic forces of the last force evaluation (t_n): the force
+  // loop summed F_j ⊙ l (affine_virial_), so no contact is visited again here
+  const double work = -affine_virial_.dot(factor - Vec3::Ones());
   energy_.external_work += work;
   const auto n = static_cast<std::int64_t>(p_.size());
 #pragma omp parallel for schedule(static) if (parallel_worthwhile())

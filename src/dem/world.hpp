@@ -189,6 +189,11 @@ class World {
   /// Threads only pay off beyond a few thousand grains (fork and join cost more than a small step).
   bool parallel_worthwhile() const { return p_.size() >= 2048; }
   void compute_forces(double ds_dt);
+  /// Σ over touching grain pairs of (elastic force on j) ⊙ (branch i → j), recomputed from the
+  /// state (after load(); compute_forces keeps affine_virial_ up to date).
+  Vec3 affine_virial() const;
+  /// Throws std::runtime_error when a loaded state's indices or list lengths do not fit together.
+  void check_loaded_indices() const;
   void integrate();
   double energy_scale() const;
 
@@ -198,7 +203,10 @@ class World {
   PeriodicBox box_;
   Settings s_;
   std::vector<RigidBody> bodies_;
-  std::vector<std::vector<PairParameters>> mixed_;  // [material][material]
+  std::vector<PairParameters> mixed_;                     // [material * materials + material]
+  const PairParameters& pair_parameters(std::size_t i, std::size_t j) const {
+    return mixed_[static_cast<std::size_t>(p_.material[i]) * materials_.size() + static_cast<std::size_t>(p_.material[j])];
+  }
   std::vector<std::vector<PairParameters>> plane_mixed_;  // [plane][material]
   double dt_ = 0, critical_ = 0, skin_ = 0, time_ = 0;
   long steps_ = 0;
@@ -213,6 +221,7 @@ class World {
   std::map<std::pair<int, int>, ContactRecord> finished_;  // records of pairs that left the list
   Energy energy_;
   Vec3 box_rate_ = Vec3::Zero();
+  Vec3 affine_virial_ = Vec3::Zero();  // of the last force evaluation; deform_box's work
   std::vector<std::vector<Vec3>> force_buffer_, torque_buffer_;  // per thread (compute_forces)
   std::vector<std::int32_t> original_;         // original index of each particle
   mutable std::vector<std::int32_t> inverse_;  // and back (built on first use)

@@ -4,6 +4,7 @@
 #include <istream>
 #include <ostream>
 #include <stdexcept>
+#include <string>
 #include <type_traits>
 
 #include "core/binary_io.hpp"
@@ -112,6 +113,35 @@ void World::load(std::istream& is) {
     finished_[{r.i, r.j}] = r;
   }
   in.pod(energy_);
+  check_loaded_indices();
+  affine_virial_ = affine_virial();  // what the force evaluation that made the saved forces summed
+}
+
+void World::check_loaded_indices() const {
+  // a damaged checkpoint may read in full and still index outside the arrays: refuse it here,
+  // before affine_virial() or a step follows its indices
+  const std::size_t n = p_.size();
+  const auto corrupt = [](const char* what) { throw std::runtime_error(std::string("checkpoint corrupt (") + what + ")"); };
+  const auto same_size = [n](const auto&... v) { return ((v.size() == n) && ...); };
+  if (!same_size(p_.position, p_.velocity, p_.angular_velocity, p_.force, p_.torque, p_.rotation, p_.radius, p_.mass, p_.inertia,
+                 p_.material, p_.motion, p_.driven_velocity, p_.driven_angular_velocity, p_.body, original_, built_at_))
+    corrupt("a particle array of another length");
+  for (std::size_t i = 0; i < n; ++i) {
+    if (p_.material[i] < 0 || static_cast<std::size_t>(p_.material[i]) >= materials_.size()) corrupt("a material index out of range");
+    if (p_.body[i] < -1 || p_.body[i] >= static_cast<int>(bodies_.size())) corrupt("a rigid body index out of range");
+    if (original_[i] < 0 || static_cast<std::size_t>(original_[i]) >= n) corrupt("a particle number out of range");
+    if (static_cast<int>(p_.motion[i]) > static_cast<int>(Motion::driven)) corrupt("an unknown motion");
+  }
+  for (const RigidBody& b : bodies_)
+    for (int m : b.members)
+      if (m < 0 || static_cast<std::size_t>(m) >= n) corrupt("a rigid body member out of range");
+  for (const PairIndex& pr : pairs_)
+    if (pr.i < 0 || pr.j < 0 || static_cast<std::size_t>(pr.i) >= n || static_cast<std::size_t>(pr.j) >= n) corrupt("a pair index out of range");
+  if (pair_state_.size() != pairs_.size() || (use_tr() && pair_tr_.size() != pairs_.size()) ||
+      (s_.record_contacts && pair_history_.size() != pairs_.size()))
+    corrupt("pair lists of different lengths");
+  if ((use_tr() && plane_tr_.size() != plane_state_.size()) || (s_.record_contacts && plane_history_.size() != plane_state_.size()))
+    corrupt("plane lists of different lengths");
 }
 
 }  // namespace shearperm::dem

@@ -1,5 +1,5 @@
 """`shearperm shear --resume`: a run killed once a checkpoint exists and continued writes the same
-history (wall time aside) and the same snapshot as an uninterrupted run, and removes its checkpoint.
+history (wall time aside) and the same snapshot files as an uninterrupted run, and removes its checkpoint.
 On a 565-grain box cut from tests/shear/small.toml with looser compaction stopping tests (the
 resume path does not depend on how well the packing is relaxed, and three full compactions of the
 small scene would cost minutes). Run by ctest with the shearperm binary as argument."""
@@ -56,9 +56,14 @@ else:
         a, b = history(os.path.join(ref, "history.csv")), history(os.path.join(killed, "history.csv"))
         if a != b:
             failures.append(f"resumed history differs ({len(a)} vs {len(b)} rows)")
-        snapshot = os.path.join("snapshots", "strain_0.020.csv")
-        if open(os.path.join(ref, snapshot)).read() != open(os.path.join(killed, snapshot)).read():
-            failures.append("resumed snapshot at 2% differs")
+        names = sorted(os.listdir(os.path.join(ref, "snapshots")))
+        if names != sorted(os.listdir(os.path.join(killed, "snapshots"))) or not names:
+            failures.append(f"resumed run wrote other snapshot files than the uninterrupted one ({len(names)} there)")
+        for name in names:  # every snapshot (grains, contacts, .vtp), before and after the kill
+            path = os.path.join("snapshots", name)
+            if os.path.exists(os.path.join(killed, path)) and \
+                    open(os.path.join(ref, path), "rb").read() != open(os.path.join(killed, path), "rb").read():
+                failures.append(f"resumed {path} differs")
         if os.path.exists(checkpoint):
             failures.append("checkpoint left after the run completed")
 

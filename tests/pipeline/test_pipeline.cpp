@@ -1,6 +1,7 @@
 // The campaign's machinery (src/pipeline): the job queue runs every job once whatever the worker
 // count and passes a job's failure on; the ledger skips only what was finished under the same
 // fingerprint; the closest of the three means.
+#include <cstdio>
 #include <atomic>
 #include <filesystem>
 #include <stdexcept>
@@ -121,7 +122,8 @@ TEST(Rev, SlitFlowDissipationFollowsTheSquareOfTheDistanceFromTheMidPlane) {
     const double a = static_cast<double>(p.edge_voxels) / 2;
     const double fluid_layers = std::min(a, 11.0);
     const double cube = fluid_layers * (4 * fluid_layers * fluid_layers - 1) / 12 / a;
-    EXPECT_NEAR(p.normalized_dissipation, cube / cell, 0.03 * cube / cell + 1e-3) << p.edge_voxels << " voxels";
+    std::printf("[ Rev ] %d-node cube: dissipation / exact - 1 = %+.1e\n", p.edge_voxels, p.normalized_dissipation / (cube / cell) - 1);
+    EXPECT_NEAR(p.normalized_dissipation / (cube / cell), 1.0, 1e-5) << p.edge_voxels << " voxels";  // TRT is exact for the parabola
   }
 }
 

@@ -5,13 +5,14 @@ OpenFOAM checks alone. SHEARPERM_OPENFOAM_BASHRC names another bashrc, as for `s
 
 The fields: 3 x 3 x 1 unit cells of 4 mm (box 12 x 12 x 4 mm), scalar k, p = 1 / 0 on the two faces normal
 to the axis, no flow through the other four; k = Q L / (A dp). Each case is checked against a reference that
-does not involve the FEM, then k_foam / k_fem - 1 must be within 2%:
-- homogeneous k = 1e-11 m^2: OpenFOAM gives k back (0.5%; measured 2e-11): case, units, flux read-back;
-- layers, k of the column i only: harmonic mean along x, arithmetic mean along y (0.1%; measured 1e-5 and
+does not involve the FEM, then k_foam / k_fem - 1 must lie in (-2%, 0]: the two-point flux
+converges from below, the conforming Q1 elements from above (see below):
+- homogeneous k = 1e-11 m^2: OpenFOAM gives k back (1e-4; measured 2e-11): case, units, flux read-back;
+- layers, k of the column i only: harmonic mean along x, arithmetic mean along y (1e-4; measured 1e-5 and
   5e-5), exact in both discretisations; a transposed index (the field is x fastest) or a wrong face turns
   one into the other (4.8e-12 against 1.73e-11);
 - log-normal k = 1e-11 exp(0.8 N(0,1)), numpy default_rng(4), k_max / k_min = 14, along x and y: against a
-  numpy two-point-flux solve of the same mesh (0.1%; measured 5e-6).
+  numpy two-point-flux solve of the same mesh (2e-5; measured 5e-6).
 Why 2%: finite volumes (cell-centred, harmonic-mean face permeabilities) and Q1 elements (nodal, k constant
 per element) are different discretisations of the same continuum problem; they differ near the corners
 where four unit cells meet, the conforming FEM from above (it minimises the dissipation), the two-point
@@ -324,11 +325,11 @@ def main():
     layers = K0 * np.array([1.0, 4.0, 0.2] * CELLS[1])  # k of column i, x fastest
     lognormal = K0 * np.exp(0.8 * np.random.default_rng(4).standard_normal(n))
     cases = [  # name, field, axis, reference, what the reference is, its tolerance
-        ("homogeneous", np.full(n, K0), "x", lambda k, ax: K0, "exact", 0.005),
-        ("layers_x", layers, "x", lambda k, ax: CELLS[0] / np.sum(1 / k[:CELLS[0]]), "harmonic mean", 1e-3),
-        ("layers_y", layers, "y", lambda k, ax: np.mean(k[:CELLS[0]]), "arithmetic mean", 1e-3),
-        ("lognormal_x", lognormal, "x", tpfa_k, "numpy two-point flux", 1e-3),
-        ("lognormal_y", lognormal, "y", tpfa_k, "numpy two-point flux", 1e-3),
+        ("homogeneous", np.full(n, K0), "x", lambda k, ax: K0, "exact", 1e-4),
+        ("layers_x", layers, "x", lambda k, ax: CELLS[0] / np.sum(1 / k[:CELLS[0]]), "harmonic mean", 1e-4),
+        ("layers_y", layers, "y", lambda k, ax: np.mean(k[:CELLS[0]]), "arithmetic mean", 1e-4),
+        ("lognormal_x", lognormal, "x", tpfa_k, "numpy two-point flux", 2e-5),
+        ("lognormal_y", lognormal, "y", tpfa_k, "numpy two-point flux", 2e-5),
     ]
     print("log-normal field, m^2 (x fastest): " + " ".join(f"{v:.3e}" for v in lognormal))
     for name, k, axis, reference, what, tol in cases:
@@ -336,18 +337,19 @@ def main():
         ref = reference(k, axis)
         d_ref = r["k"] / ref - 1
         line = (f"{name}: k_foam = {r['k']:.6e} m^2 ({r['iterations']} SIMPLE iterations, Re {r['Re']:.0e}),"
-                f" {what} {ref:.6e} ({d_ref:+.1e})")
+                f" {what} {ref:.6e} ({d_ref:+.1e}, tolerance {tol:.0e})")
         if not r["converged"] or abs(r["balance"]) > 1e-6 or r["change"] > 1e-7:
             failures.append(f"{name}: simpleFoam not converged in {r['iterations']} iterations (inlet + outlet flux {r['balance']:+.1e}"
                             f" of the flux, last change {r['change']:.1e}), see {r['case']}")
         if not abs(d_ref) < tol:
-            failures.append(f"{name}: k_foam = {r['k']:.6e} and the {what} {ref:.6e} differ by {d_ref:+.3%} (tolerance {tol:.1%})")
+            failures.append(f"{name}: k_foam = {r['k']:.6e} and the {what} {ref:.6e} differ by {d_ref:+.1e} (tolerance {tol:.0e})")
         if binary:
             k_fem = fem_k(binary, work, name, k, axis)
             diff = r["k"] / k_fem - 1
             line += f"; k_fem = {k_fem:.6e}, k_foam / k_fem - 1 = {diff:+.3%}"
-            if not abs(diff) < 0.02:
-                failures.append(f"{name}: k_foam = {r['k']:.6e} and k_fem = {k_fem:.6e} differ by {diff:+.2%} (tolerance 2%)")
+            if not -0.02 < diff <= tol:  # where both are exact, to the reference's tolerance; else FV below Q1
+                failures.append(f"{name}: k_foam = {r['k']:.6e} and k_fem = {k_fem:.6e} differ by {diff:+.2%}"
+                                " (expected within 2% and not above: the two-point flux bounds Q1 from below)")
         print(line)
     print(f"{time.time() - start:.1f} s")
     if failures:

@@ -167,6 +167,8 @@ TEST(Crofton, BallAreaWithinOnePercentAndConverging) {
     }
     std::printf("[ Crofton ] ball r = %4.1f voxels: mean |relative error| %.4f\n", r, mean_abs);
     if (r >= 10) { EXPECT_LT(mean_abs, 0.01) << "r = " << r; }
+    if (r == 5) { EXPECT_NEAR(mean_abs, 0.015, 0.001); }    // the README's 1.5%
+    if (r == 10) { EXPECT_NEAR(mean_abs, 0.0039, 0.0001); }  // and 0.39%
     if (r == 20) { EXPECT_NEAR(mean_abs, 0.0007, 0.0001); }
     if (r == 40) { EXPECT_NEAR(mean_abs, 0.0002, 0.0001); }
     if (r == 5) error_at_5 = mean_abs;
