@@ -9,4 +9,4 @@ add_library(shearperm_core
   memory.cpp
   binary_io.cpp)
 target_include_directories(shearperm_core PUBLIC ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(shearperm_core PUBLIC Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json)
+target_link_libraries(shearperm_core PUBLIC Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json PRIVATE OpenMP::OpenMP_CXX)

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <set>
 
+#include <omp.h>
+
 namespace shearperm {
 namespace {
 
@@ -77,20 +79,38 @@ std::vector<PairIndex> build_pairs(const std::vector<Eigen::Vector3d>& position,
   std::vector<int> fill(start.begin(), start.end() - 1);
   for (std::int32_t p = 0; p < n; ++p) sorted[static_cast<std::size_t>(fill[cell_of[p]]++)] = p;
 
-  std::vector<PairIndex> pairs;
+  // the neighbour cells of every occupied cell, once (std::set inside: not in the parallel loop)
   std::vector<std::vector<int>> around(static_cast<std::size_t>(cells));
   for (std::int32_t i = 0; i < n; ++i) {
     auto& cells_i = around[static_cast<std::size_t>(cell_of[i])];
     if (cells_i.empty()) cells_i = neighbour_cells(g, g.cell_of(position[i]));
-    for (int c : cells_i)
-      for (int s = start[c]; s < start[c + 1]; ++s) {
-        const std::int32_t j = sorted[static_cast<std::size_t>(s)];
-        if (j <= i) continue;
-        const double reach = radius[i] + radius[j] + skin;
-        if (box.minimum_image(position[j] - position[i]).squaredNorm() < reach * reach) pairs.push_back({i, j});
-      }
   }
-  std::sort(pairs.begin(), pairs.end());
+  // each thread lists the pairs of a contiguous range of i, each i's partners sorted: the threads'
+  // lists joined in order are sorted by (i, j), the same list for any thread count
+  const int threads = n >= kParallelPairsMin ? omp_get_max_threads() : 1;
+  std::vector<std::vector<PairIndex>> part(static_cast<std::size_t>(threads));
+#pragma omp parallel num_threads(threads) if (threads > 1)
+  {
+    std::vector<PairIndex>& mine = part[static_cast<std::size_t>(omp_get_thread_num())];
+#pragma omp for schedule(static)
+    for (std::int32_t i = 0; i < n; ++i) {
+      const std::size_t first = mine.size();
+      for (int c : around[static_cast<std::size_t>(cell_of[i])])
+        for (int s = start[c]; s < start[c + 1]; ++s) {
+          const std::int32_t j = sorted[static_cast<std::size_t>(s)];
+          if (j <= i) continue;
+          const double reach = radius[i] + radius[j] + skin;
+          // positions are wrapped: one compare per axis (the same image as minimum_image here)
+          if (box.minimum_image_wrapped(position[j] - position[i]).squaredNorm() < reach * reach) mine.push_back({i, j});
+        }
+      std::sort(mine.begin() + static_cast<std::ptrdiff_t>(first), mine.end());
+    }
+  }
+  std::vector<PairIndex> pairs;
+  std::size_t total = 0;
+  for (const auto& v : part) total += v.size();
+  pairs.reserve(total);
+  for (const auto& v : part) pairs.insert(pairs.end(), v.begin(), v.end());
   return pairs;
 }
 

@@ -10,6 +10,8 @@
 
 namespace shearperm {
 
+constexpr std::int32_t kParallelPairsMin = 2048;
+
 struct PairIndex {
   std::int32_t i, j;  // i < j
   bool operator<(const PairIndex& o) const { return i != o.i ? i < o.i : j < o.j; }
@@ -17,7 +19,8 @@ struct PairIndex {
 };
 
 /// All pairs i < j with |minimum image of x_j - x_i| < r_i + r_j + skin, sorted by (i, j).
-/// Positions must already be wrapped into the box along its periodic axes.
+/// Positions must already be wrapped into the box along its periodic axes. From kParallelPairsMin
+/// particles up the search runs over OpenMP threads; the list is the same for any thread count.
 std::vector<PairIndex> build_pairs(const std::vector<Eigen::Vector3d>& position, const std::vector<double>& radius, const PeriodicBox& box,
                                    double skin);
 

@@ -83,9 +83,10 @@ inline ContactForce frictionless(const ContactInputs& in, const HertzNormal& her
 }  // namespace detail
 
 /// One step of the law for a touching pair (geometry.overlap > 0); updates `state` and, for the
-/// Thornton-Randall law, its memory `tr` (may be null for Mindlin). Inline: the force loop calls it
-/// once per touching pair, and a call across translation units kept its inputs in memory.
-inline ContactForce contact_force(const ContactInputs& in, ContactState& st, ThorntonRandallState* tr) {
+/// Thornton-Randall law, its memory `tr` (may be null for Mindlin). Always inlined: the force loop
+/// calls it once per touching pair, and as a call its inputs and the returned struct went through
+/// the stack (perf showed the caller stalled reading the result back, store forwarding failing).
+[[gnu::always_inline]] inline ContactForce contact_force(const ContactInputs& in, ContactState& st, ThorntonRandallState* tr) {
   using detail::frictionless, detail::into_tangent_plane;
   const Vec3& n = in.geometry.normal;
   const double root = std::sqrt(in.effective_radius * in.geometry.overlap);  // √(R_e δ) = √2 a

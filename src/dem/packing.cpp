@@ -104,34 +104,43 @@ void check(const World& w, const CompactionSettings& s) {
 
 void fire_step(World& w, FireState& state) {
   Particles& p = w.particles();
-  const double kinetic_before = w.energy().kinetic;
   const auto free = [&p](std::size_t i) { return p.motion[i] == Motion::free && p.body[i] < 0; };
+  // a grain's kinetic energy as World::energy() counts it (at t_n, the synchronized velocities)
+  const auto kinetic = [&w, &p](std::size_t i) {
+    if (p.motion[i] == Motion::fixed) return 0.0;
+    return 0.5 * p.mass[i] * w.synchronized_velocity(i).squaredNorm() + 0.5 * p.inertia[i] * w.synchronized_angular_velocity(i).squaredNorm();
+  };
   // over the threads, each sum in a fixed order (ordered_sum): the same bits for a thread count
   const bool parallel = p.size() >= 2048;
-  // one pass for the three: power F·v, v·v and F·F
-  const Vec3 sums = ordered_sum<Vec3>(p.size(), parallel, [&](std::size_t i) {
-    return free(i) ? Vec3(p.force[i].dot(p.velocity[i]), p.velocity[i].squaredNorm(), p.force[i].squaredNorm()) : Vec3(Vec3::Zero());
+  // one pass for the four: power F·v, v·v, F·F and the kinetic energy before FIRE acts
+  const Eigen::Vector4d sums = ordered_sum<Eigen::Vector4d>(p.size(), parallel, [&](std::size_t i) {
+    const double k = kinetic(i);
+    return free(i) ? Eigen::Vector4d(p.force[i].dot(p.velocity[i]), p.velocity[i].squaredNorm(), p.force[i].squaredNorm(), k)
+                   : Eigen::Vector4d(0, 0, 0, k);
   });
-  const double power = sums[0], vv = sums[1], ff = sums[2];
+  const double power = sums[0], vv = sums[1], ff = sums[2], kinetic_before = sums[3];
+  // the kinetic energy after FIRE is summed in the pass that sets the velocities, at the step the
+  // World will have next (the synchronized velocities depend on it), as World::energy() would
+  double kinetic_after = 0;
   if (power > 0 && ff > 0) {
-    const double mix = state.alpha * std::sqrt(vv / ff);
-    const auto n = static_cast<std::int64_t>(p.size());
-#pragma omp parallel for schedule(static) if (parallel)
-    for (std::int64_t ii = 0; ii < n; ++ii) {
-      const auto i = static_cast<std::size_t>(ii);
-      if (free(i)) p.velocity[i] = (1 - state.alpha) * p.velocity[i] + mix * p.force[i];
-    }
+    const double alpha = state.alpha, mix = alpha * std::sqrt(vv / ff);
     if (++state.downhill_steps > 5) {
       w.set_dt(std::min(1.1 * w.dt(), state.max_dt_factor * state.nominal_dt));
       state.alpha *= 0.99;
     }
+    kinetic_after = ordered_sum(p.size(), parallel, [&](std::size_t i) {
+      if (free(i)) p.velocity[i] = (1 - alpha) * p.velocity[i] + mix * p.force[i];
+      return kinetic(i);
+    });
   } else {
-    for (std::size_t i = 0; i < p.size(); ++i)
-      if (free(i)) p.velocity[i] = Vec3::Zero(), p.angular_velocity[i] = Vec3::Zero();
     w.set_dt(std::max(0.5 * w.dt(), state.nominal_dt));
     state.alpha = 0.1, state.downhill_steps = 0;
+    kinetic_after = ordered_sum(p.size(), parallel, [&](std::size_t i) {
+      if (free(i)) p.velocity[i] = Vec3::Zero(), p.angular_velocity[i] = Vec3::Zero();
+      return kinetic(i);
+    });
   }
-  w.add_numerical_dissipation(kinetic_before - w.energy().kinetic);
+  w.add_numerical_dissipation(kinetic_before - kinetic_after);
 }
 
 namespace {

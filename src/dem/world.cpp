@@ -80,6 +80,7 @@ World::World(Particles particles, std::vector<Material> materials, std::vector<P
   if (!(s_.safety > 0 && s_.safety <= 1)) throw std::invalid_argument("safety must be in (0, 1]");
   dt_ = s_.dt > 0 ? s_.dt : s_.safety * critical_;
   skin_ = s_.skin > 0 ? s_.skin : 0.2 * (n > 0 ? r_min : 1.0);
+  r_max_ = r_max;
   if (n > 0) box_.check_range(2 * r_max + skin_);
   for (RigidBody& b : bodies_)
     for (int m : b.members)
@@ -185,6 +186,8 @@ std::size_t World::index_of(std::size_t original) const {
 
 void World::rebuild_pairs() {
   std::vector<PairIndex> fresh = build_pairs(p_.position, p_.radius, box_, skin_);
+  // two grains of one rigid body do not interact: they are not listed
+  std::erase_if(fresh, [this](const PairIndex& pr) { return same_body(static_cast<std::size_t>(pr.i), static_cast<std::size_t>(pr.j)); });
   std::vector<ContactState> states(fresh.size());
   std::vector<ThorntonRandallState> tr(use_tr() ? fresh.size() : 0);
   std::vector<ContactHistory> history(s_.record_contacts ? fresh.size() : 0);
@@ -208,6 +211,19 @@ void World::rebuild_pairs() {
   pair_tr_ = std::move(tr);
   pair_history_ = std::move(history);
   built_at_ = p_.position;
+  built_stretch_ = Vec3::Ones();
+}
+
+std::size_t World::first_pair_from(std::size_t particle) const {
+  const auto at = std::lower_bound(pairs_.begin(), pairs_.end(), particle,
+                                   [](const PairIndex& pr, std::size_t i) { return static_cast<std::size_t>(pr.i) < i; });
+  return static_cast<std::size_t>(at - pairs_.begin());
+}
+
+std::pair<std::size_t, std::size_t> World::pair_range(int part, int parts) const {
+  const std::size_t n = p_.size();
+  const auto from = [&](int k) { return k >= parts ? pairs_.size() : first_pair_from(n * static_cast<std::size_t>(k) / static_cast<std::size_t>(parts)); };
+  return {from(part), from(part + 1)};
 }
 
 namespace {
@@ -259,7 +275,6 @@ void World::compute_forces(double ds_dt) {
       elastic(static_cast<std::size_t>(threads), 0.0);
   std::vector<Vec3> virial(static_cast<std::size_t>(threads), Vec3::Zero());
   const bool reduced_damping_mass = s_.damping_mass == DampingMass::reduced;
-  const auto pairs = static_cast<std::int64_t>(pairs_.size());
   const double time_now = time_;
   // record the contact time as one dt per step in contact (the first force evaluation only starts it)
   const double record_dt = ds_dt > 0 ? dt_ : 0.0;
@@ -270,11 +285,12 @@ void World::compute_forces(double ds_dt) {
     std::vector<Vec3>& to = direct ? p_.torque : t[tid];
     double friction_sum = 0, viscous_sum = 0, elastic_sum = 0;  // thread-local: no false sharing
     Vec3 virial_sum = Vec3::Zero();
-#pragma omp for schedule(static)
-    for (std::int64_t k = 0; k < pairs; ++k) {
-      const PairIndex pr = pairs_[static_cast<std::size_t>(k)];
-      if (p_.body[static_cast<std::size_t>(pr.i)] >= 0 && p_.body[static_cast<std::size_t>(pr.i)] == p_.body[static_cast<std::size_t>(pr.j)])
-        continue;  // two grains of one rigid body do not interact
+    // each thread takes the pairs of a contiguous range of first particles (pair_range): which pairs
+    // a thread sums, and in which order, does not depend on the listed pairs that do not touch, so
+    // the skin and the rebuild schedule leave the results' bits alone
+    const auto [first, last] = pair_range(omp_get_thread_num(), omp_get_num_threads());
+    for (std::size_t k = first; k < last; ++k) {
+      const PairIndex pr = pairs_[k];
       ContactState& st = pair_state_[static_cast<std::size_t>(k)];
       ThorntonRandallState* tr = pair_tr_.empty() ? nullptr : &pair_tr_[static_cast<std::size_t>(k)];
       const auto i = static_cast<std::size_t>(pr.i), j = static_cast<std::size_t>(pr.j);
@@ -350,17 +366,25 @@ void World::compute_forces(double ds_dt) {
 }
 
 Vec3 World::affine_virial() const {
-  // the pair loop's sum, in its order and over its threads' split (ordered_sum's static schedule)
-  return ordered_sum<Vec3>(pairs_.size(), parallel_worthwhile(), [&](std::size_t k) {
-    const ContactState& st = pair_state_[k];
-    if (!st.touching) return Vec3(Vec3::Zero());
-    const auto i = static_cast<std::size_t>(pairs_[k].i), j = static_cast<std::size_t>(pairs_[k].j);
-    const Vec3 d = box_.minimum_image_wrapped(p_.position[j] - p_.position[i]);
-    const ContactGeometry g = sphere_sphere(p_.position[i], p_.radius[i], p_.position[i] + d, p_.radius[j]);
-    const double root = std::sqrt(2 * reduced(p_.radius[i], p_.radius[j]) * g.overlap);
-    const HertzNormal h = hertz_normal(g.overlap, 2 * reduced(p_.radius[i], p_.radius[j]), pair_parameters(i, j).e_star, root);
-    return affine_term(d, g.normal, h.force, st);
-  });
+  // the pair loop's sum, in its order and over its threads' split (pair_range), here one after the other
+  const int parts = parallel_worthwhile() ? omp_get_max_threads() : 1;
+  Vec3 total = Vec3::Zero();
+  for (int part = 0; part < parts; ++part) {
+    Vec3 sum = Vec3::Zero();
+    const auto [first, last] = pair_range(part, parts);
+    for (std::size_t k = first; k < last; ++k) {
+      const ContactState& st = pair_state_[k];
+      if (!st.touching) continue;
+      const auto i = static_cast<std::size_t>(pairs_[k].i), j = static_cast<std::size_t>(pairs_[k].j);
+      const Vec3 d = box_.minimum_image_wrapped(p_.position[j] - p_.position[i]);
+      const ContactGeometry g = sphere_sphere(p_.position[i], p_.radius[i], p_.position[i] + d, p_.radius[j]);
+      const double root = std::sqrt(2 * reduced(p_.radius[i], p_.radius[j]) * g.overlap);
+      const HertzNormal h = hertz_normal(g.overlap, 2 * reduced(p_.radius[i], p_.radius[j]), pair_parameters(i, j).e_star, root);
+      sum += affine_term(d, g.normal, h.force, st);
+    }
+    total += sum;
+  }
+  return total;
 }
 
 void World::integrate() {
@@ -420,13 +444,18 @@ void World::deform_box() {
   // loop summed F_j ⊙ l (affine_virial_), so no contact is visited again here
   const double work = -affine_virial_.dot(factor - Vec3::Ones());
   energy_.external_work += work;
+  // the positions at the last list build move with the cell, so that the rebuild test in step()
+  // sees only the grains' own motion; the cell's stretch since then is kept beside them
   const auto n = static_cast<std::int64_t>(p_.size());
 #pragma omp parallel for schedule(static) if (parallel_worthwhile())
   for (std::int64_t ii = 0; ii < n; ++ii)
     for (int a = 0; a < 3; ++a) {
       auto& x = p_.position[static_cast<std::size_t>(ii)][a];
       x = box_.lo[a] + (x - box_.lo[a]) * factor[a];
+      auto& b = built_at_[static_cast<std::size_t>(ii)][a];
+      b = box_.lo[a] + (b - box_.lo[a]) * factor[a];
     }
+  built_stretch_ = built_stretch_.cwiseProduct(factor);
   for (int a = 0; a < 3; ++a) box_.hi[a] = box_.lo[a] + box_.length(a) * factor[a];
 }
 
@@ -451,7 +480,11 @@ void World::step() {
 #pragma omp parallel for reduction(max : moved) schedule(static) if (parallel_worthwhile())
   for (std::int64_t i = 0; i < n; ++i)
     moved = std::max(moved, box_.minimum_image_wrapped(p_.position[static_cast<std::size_t>(i)] - built_at_[static_cast<std::size_t>(i)]).squaredNorm());
-  if (4 * moved > skin_ * skin_) rebuild_pairs();
+  // the list holds while no pair can have closed its skin: each grain has moved by at most
+  // √moved off its (cell-mapped) position at the build, and the cell's stretch since then,
+  // ε = max |F_a - 1|, changes a separation of up to 2 r_max + skin by at most ε (2 r_max + skin)
+  const double stretch = (built_stretch_ - Vec3::Ones()).cwiseAbs().maxCoeff();
+  if (2 * std::sqrt(moved) + stretch * (2 * r_max_ + skin_) > skin_) rebuild_pairs();
   compute_forces(dt_);
 }
 

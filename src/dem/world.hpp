@@ -14,6 +14,7 @@
 #include <vector>
 
 #include <type_traits>
+#include <utility>
 
 #include <omp.h>
 
@@ -184,6 +185,12 @@ class World {
 
  private:
   void rebuild_pairs();
+  /// The first listed pair whose i is `particle` or above (the list is sorted by i).
+  std::size_t first_pair_from(std::size_t particle) const;
+  /// Part `part` of `parts` of the pair list: the pairs whose i lies in the part's share of the
+  /// particles. The force loop gives one part to each thread, affine_virial() walks them in order.
+  std::pair<std::size_t, std::size_t> pair_range(int part, int parts) const;
+  bool same_body(std::size_t i, std::size_t j) const { return p_.body[i] >= 0 && p_.body[i] == p_.body[j]; }
   void sort_spatially();
   void deform_box();
   /// Threads only pay off beyond a few thousand grains (fork and join cost more than a small step).
@@ -208,7 +215,7 @@ class World {
     return mixed_[static_cast<std::size_t>(p_.material[i]) * materials_.size() + static_cast<std::size_t>(p_.material[j])];
   }
   std::vector<std::vector<PairParameters>> plane_mixed_;  // [plane][material]
-  double dt_ = 0, critical_ = 0, skin_ = 0, time_ = 0;
+  double dt_ = 0, critical_ = 0, skin_ = 0, r_max_ = 0, time_ = 0;
   long steps_ = 0;
   std::vector<PairIndex> pairs_;
   std::vector<ContactState> pair_state_;
@@ -217,7 +224,8 @@ class World {
   std::vector<ThorntonRandallState> pair_tr_, plane_tr_;
   std::vector<ContactHistory> pair_history_, plane_history_;
   bool use_tr() const { return s_.tangential == TangentialModel::thornton_randall; }
-  std::vector<Vec3> built_at_;
+  std::vector<Vec3> built_at_;                 // positions at the last list build, moved with the cell
+  Vec3 built_stretch_ = Vec3::Ones();          // the cell's stretch per axis since that build
   std::map<std::pair<int, int>, ContactRecord> finished_;  // records of pairs that left the list
   Energy energy_;
   Vec3 box_rate_ = Vec3::Zero();

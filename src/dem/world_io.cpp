@@ -135,8 +135,13 @@ void World::check_loaded_indices() const {
   for (const RigidBody& b : bodies_)
     for (int m : b.members)
       if (m < 0 || static_cast<std::size_t>(m) >= n) corrupt("a rigid body member out of range");
-  for (const PairIndex& pr : pairs_)
+  for (const PairIndex& pr : pairs_) {
     if (pr.i < 0 || pr.j < 0 || static_cast<std::size_t>(pr.i) >= n || static_cast<std::size_t>(pr.j) >= n) corrupt("a pair index out of range");
+    if (same_body(static_cast<std::size_t>(pr.i), static_cast<std::size_t>(pr.j)))
+      corrupt("a pair of one rigid body is listed: a checkpoint of another build; run again without --resume");
+  }
+  for (std::size_t k = 1; k < pairs_.size(); ++k)
+    if (!(pairs_[k - 1] < pairs_[k])) corrupt("the pair list is not sorted");
   if (pair_state_.size() != pairs_.size() || (use_tr() && pair_tr_.size() != pairs_.size()) ||
       (s_.record_contacts && pair_history_.size() != pairs_.size()))
     corrupt("pair lists of different lengths");

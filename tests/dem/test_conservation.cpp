@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include "core/neighbor_pairs.hpp"
 #include "dem/thornton_randall_tangential.hpp"
@@ -243,4 +244,72 @@ TEST(SavedState, DamagedLengthsAreRefusedWithoutAllocating) {
   w.step(), restored.step();
   EXPECT_EQ(w.particles().position[0], restored.particles().position[0]);
   EXPECT_EQ(w.particles().force[1], restored.particles().force[1]);
+}
+
+namespace {
+
+/// 13³ grains of radius 0.45-0.5 mm on a 1.05 mm lattice in a periodic cube, random velocities:
+/// above World's threading threshold, so that the force loop is split over threads.
+Particles lattice_gas(unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(0, 1);
+  Particles p;
+  for (int z = 0; z < 13; ++z)
+    for (int y = 0; y < 13; ++y)
+      for (int x = 0; x < 13; ++x) {
+        p.add(1.05e-3 * Vec3(x + 0.5, y + 0.5, z + 0.5), 0.45e-3 + 0.05e-3 * u(rng), 0, 2800);
+        p.velocity.back() = 2.0 * Vec3(u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5);
+      }
+  return p;
+}
+
+/// The lattice gas compressed by the periodic cell for `steps` steps with a Verlet skin of `skin`.
+World compressed_gas(double skin, int threads, int steps) {
+  omp_set_num_threads(threads);
+  Settings s;
+  s.skin = skin;
+  World w(lattice_gas(5), {glass(0.5, 0.1)}, {}, periodic_cube(13 * 1.05e-3), s);
+  w.set_box_strain_rate(Vec3::Constant(-3000.0));
+  for (int k = 0; k < steps; ++k) w.step();
+  return w;
+}
+
+}  // namespace
+
+TEST(NeighbourList, ThreadedSearchEqualsBruteForce) {
+  const Particles p = lattice_gas(3);
+  const PeriodicBox box = periodic_cube(13 * 1.05e-3);
+  const double skin = 0.2e-3;
+  std::vector<PairIndex> brute;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    for (std::size_t j = i + 1; j < p.size(); ++j)
+      if (box.minimum_image(p.position[j] - p.position[i]).norm() < p.radius[i] + p.radius[j] + skin)
+        brute.push_back({static_cast<std::int32_t>(i), static_cast<std::int32_t>(j)});
+  ASSERT_GE(p.size(), static_cast<std::size_t>(shearperm::kParallelPairsMin));
+  for (const int threads : {1, 2, 3}) {
+    omp_set_num_threads(threads);
+    EXPECT_EQ(build_pairs(p.position, p.radius, box, skin), brute) << threads << " threads";
+  }
+  EXPECT_GE(brute.size(), 3 * p.size());  // at least the lattice's face neighbours
+}
+
+TEST(NeighbourList, SkinAndRebuildsLeaveTheTrajectoryBitForBit) {
+  // the force loop splits the pairs over threads by their first particle, so the listed pairs that
+  // do not touch (more with a wider skin, and changing at every rebuild) change neither which
+  // thread sums a contact nor the order: a skin twice as wide gives the same bits, at 1 and 2
+  // threads. (Both skins keep the spatial sort's cells, 2 r_max + skin, under the 1.05 mm lattice
+  // spacing, so the grains keep their order.)
+  const int max_threads = omp_get_max_threads();
+  for (const int threads : {1, 2}) {
+    const World narrow = compressed_gas(0.02e-3, threads, 600), wide = compressed_gas(0.045e-3, threads, 600);
+    for (std::size_t g = 0; g < narrow.particles().size(); ++g) {  // g: the grain as given
+      const std::size_t a = narrow.index_of(g), b = wide.index_of(g);
+      ASSERT_EQ(narrow.particles().position[a], wide.particles().position[b]) << "grain " << g << ", " << threads << " threads";
+      ASSERT_EQ(narrow.particles().angular_velocity[a], wide.particles().angular_velocity[b]) << "grain " << g;
+    }
+    EXPECT_EQ(narrow.energy().elastic, wide.energy().elastic);
+    EXPECT_EQ(narrow.energy().external_work, wide.energy().external_work);
+    EXPECT_GT(narrow.touching(), narrow.particles().size());  // compressed into a contact network
+  }
+  omp_set_num_threads(max_threads);
 }
