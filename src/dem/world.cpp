@@ -79,7 +79,7 @@ World::World(Particles particles, std::vector<Material> materials, std::vector<P
                                 " s; lower it or leave it out for the automatic step");
   if (!(s_.safety > 0 && s_.safety <= 1)) throw std::invalid_argument("safety must be in (0, 1]");
   dt_ = s_.dt > 0 ? s_.dt : s_.safety * critical_;
-  skin_ = s_.skin > 0 ? s_.skin : 0.2 * (n > 0 ? r_min : 1.0);
+  skin_ = s_.skin > 0 ? s_.skin : kDefaultSkin * (n > 0 ? r_min : 1.0);
   r_max_ = r_max;
   if (n > 0) box_.check_range(2 * r_max + skin_);
   for (RigidBody& b : bodies_)
@@ -152,11 +152,13 @@ void World::sort_spatially() {
   if (n < kSpatialSortMin) return;
   // cells of the interaction range, in z, y, x order: neighbours in space become neighbours in memory,
   // so the force loop finds particle j in the cache (LIGGGHTS and LAMMPS sort atoms the same way)
-  double r_max = 0;
-  for (double r : p_.radius) r_max = std::max(r_max, r);
+  // (the cell is that of the default skin, 0.2 r_min, whatever the skin: the skin is a speed knob
+  // that leaves the results' bits alone, and the grains' order would change them)
+  double r_max = 0, r_min = 1e300;
+  for (double r : p_.radius) r_max = std::max(r_max, r), r_min = std::min(r_min, r);
   Vec3 lo = p_.position[0], hi = p_.position[0];
   for (const Vec3& x : p_.position) lo = lo.cwiseMin(x), hi = hi.cwiseMax(x);
-  const double cell = 2 * r_max + skin_;
+  const double cell = 2 * r_max + kDefaultSkin * r_min;
   std::vector<std::uint64_t> key(n);
   for (std::size_t i = 0; i < n; ++i) {
     const Vec3 c = (p_.position[i] - lo) / cell;

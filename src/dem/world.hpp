@@ -66,10 +66,13 @@ struct Plane {
 
 enum class DampingMass { reduced, lighter };
 
+/// The Verlet skin when Settings::skin is 0, as a fraction of the smallest radius.
+constexpr double kDefaultSkin = 0.2;
+
 struct Settings {
   double dt = 0;            // s; 0: safety × the Rayleigh critical step
   double safety = 0.2;      // fraction of the Rayleigh step when dt is automatic
-  double skin = 0;          // Verlet skin, m; 0: 0.2 × the smallest radius
+  double skin = 0;          // Verlet skin, m; 0: kDefaultSkin × the smallest radius (speed only: no result depends on it)
   double mass_damping = 0;  // C^m / m of Eq. 1, 1/s (paper: 0)
   Vec3 gravity = Vec3::Zero();
   TangentialModel tangential = TangentialModel::thornton_randall;

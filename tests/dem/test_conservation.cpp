@@ -296,12 +296,11 @@ TEST(NeighbourList, ThreadedSearchEqualsBruteForce) {
 TEST(NeighbourList, SkinAndRebuildsLeaveTheTrajectoryBitForBit) {
   // the force loop splits the pairs over threads by their first particle, so the listed pairs that
   // do not touch (more with a wider skin, and changing at every rebuild) change neither which
-  // thread sums a contact nor the order: a skin twice as wide gives the same bits, at 1 and 2
-  // threads. (Both skins keep the spatial sort's cells, 2 r_max + skin, under the 1.05 mm lattice
-  // spacing, so the grains keep their order.)
+  // thread sums a contact nor the order: a skin four times as wide gives the same bits, at 1 and 2
+  // threads (the spatial sort does not depend on the skin either)
   const int max_threads = omp_get_max_threads();
   for (const int threads : {1, 2}) {
-    const World narrow = compressed_gas(0.02e-3, threads, 600), wide = compressed_gas(0.045e-3, threads, 600);
+    const World narrow = compressed_gas(0.05e-3, threads, 600), wide = compressed_gas(0.2e-3, threads, 600);
     for (std::size_t g = 0; g < narrow.particles().size(); ++g) {  // g: the grain as given
       const std::size_t a = narrow.index_of(g), b = wide.index_of(g);
       ASSERT_EQ(narrow.particles().position[a], wide.particles().position[b]) << "grain " << g << ", " << threads << " threads";
