@@ -92,6 +92,7 @@ World::World(Particles particles, std::vector<Material> materials, std::vector<P
     for (int m : b.members) p_.velocity[static_cast<std::size_t>(m)] = b.velocity, p_.angular_velocity[static_cast<std::size_t>(m)] = Vec3::Zero();
   }
 
+  plan_thread_split();
   rebuild_pairs();
   for (const PairIndex& pr : pairs_) {
     const double d = box_.minimum_image(p_.position[pr.j] - p_.position[pr.i]).norm();
@@ -222,9 +223,29 @@ std::size_t World::first_pair_from(std::size_t particle) const {
   return static_cast<std::size_t>(at - pairs_.begin());
 }
 
+void World::plan_thread_split() {
+  // the threads' shares of the first particles, set once from the grains as given (a resumed run
+  // builds the same World first, so it gets the same split): equal shares of the pairs within a
+  // widened reach (a skin of 2 r_max, whatever the list's: the split must not depend on the skin),
+  // which counts the neighbours of a gas too. Equal shares of the particles would not do: the
+  // pairs across the periodic face of the sort's slowest axis all belong to the first particles
+  // (on the default scene's 8 mm depth the first of two threads was ~16% slower)
+  split_threads_ = parallel_worthwhile() ? omp_get_max_threads() : 1;
+  split_.assign(static_cast<std::size_t>(split_threads_) + 1, p_.size());
+  split_[0] = 0;
+  std::vector<PairIndex> near = build_pairs(p_.position, p_.radius, box_, 2 * r_max_);
+  std::erase_if(near, [this](const PairIndex& pr) { return same_body(static_cast<std::size_t>(pr.i), static_cast<std::size_t>(pr.j)); });
+  for (int t = 1; t < split_threads_ && !near.empty(); ++t)
+    split_[static_cast<std::size_t>(t)] = static_cast<std::size_t>(near[near.size() * static_cast<std::size_t>(t) / static_cast<std::size_t>(split_threads_)].i);
+}
+
 std::pair<std::size_t, std::size_t> World::pair_range(int part, int parts) const {
   const std::size_t n = p_.size();
-  const auto from = [&](int k) { return k >= parts ? pairs_.size() : first_pair_from(n * static_cast<std::size_t>(k) / static_cast<std::size_t>(parts)); };
+  // the planned split, or, for another thread count than planned, equal shares of the particles
+  const auto from = [&](int k) {
+    if (k >= parts) return pairs_.size();
+    return first_pair_from(parts == split_threads_ ? split_[static_cast<std::size_t>(k)] : n * static_cast<std::size_t>(k) / static_cast<std::size_t>(parts));
+  };
   return {from(part), from(part + 1)};
 }
 
@@ -258,8 +279,8 @@ void World::compute_forces(double ds_dt) {
   const int threads = omp_get_max_threads();
   // per-thread force and torque buffers, summed in thread order: deterministic for a thread count
   if (force_buffer_.size() != static_cast<std::size_t>(threads)) {
-    force_buffer_.assign(static_cast<std::size_t>(threads), std::vector<Vec3>(n));
-    torque_buffer_.assign(static_cast<std::size_t>(threads), std::vector<Vec3>(n));
+    force_buffer_.assign(static_cast<std::size_t>(threads), std::vector<Vec3>(n, Vec3::Zero()));
+    torque_buffer_.assign(static_cast<std::size_t>(threads), std::vector<Vec3>(n, Vec3::Zero()));
   }
   auto& f = force_buffer_;
   auto& t = torque_buffer_;
@@ -267,12 +288,7 @@ void World::compute_forces(double ds_dt) {
   if (direct) {
     std::fill(p_.force.begin(), p_.force.end(), Vec3::Zero());
     std::fill(p_.torque.begin(), p_.torque.end(), Vec3::Zero());
-  } else {
-    for (int th = 0; th < threads; ++th) {  // every buffer, also of threads the runtime may not start
-      std::fill(f[static_cast<std::size_t>(th)].begin(), f[static_cast<std::size_t>(th)].end(), Vec3::Zero());
-      std::fill(t[static_cast<std::size_t>(th)].begin(), t[static_cast<std::size_t>(th)].end(), Vec3::Zero());
-    }
-  }
+  }  // the threads' buffers are zero: allocated so, and cleared by the sum that reads them (below)
   std::vector<double> friction(static_cast<std::size_t>(threads), 0.0), viscous(static_cast<std::size_t>(threads), 0.0),
       elastic(static_cast<std::size_t>(threads), 0.0);
   std::vector<Vec3> virial(static_cast<std::size_t>(threads), Vec3::Zero());
@@ -357,7 +373,12 @@ void World::compute_forces(double ds_dt) {
       continue;
     }
     Vec3 fs = p_.mass[i] * s_.gravity, ts = Vec3::Zero();
-    for (int th = 0; th < threads; ++th) fs += f[static_cast<std::size_t>(th)][i], ts += t[static_cast<std::size_t>(th)][i];
+    for (int th = 0; th < threads; ++th) {  // every buffer, also of threads the runtime may not start
+      Vec3& fb = f[static_cast<std::size_t>(th)][i];
+      Vec3& tb = t[static_cast<std::size_t>(th)][i];
+      fs += fb, ts += tb;
+      fb = Vec3::Zero(), tb = Vec3::Zero();  // ready for the next evaluation, in this parallel pass
+    }
     p_.force[i] = fs, p_.torque[i] = ts;
   }
   for (int th = 0; th < threads; ++th)

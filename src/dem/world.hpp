@@ -193,6 +193,8 @@ class World {
   /// Part `part` of `parts` of the pair list: the pairs whose i lies in the part's share of the
   /// particles. The force loop gives one part to each thread, affine_virial() walks them in order.
   std::pair<std::size_t, std::size_t> pair_range(int part, int parts) const;
+  /// Sets split_ (at construction): which first particles each thread's part of the pairs holds.
+  void plan_thread_split();
   bool same_body(std::size_t i, std::size_t j) const { return p_.body[i] >= 0 && p_.body[i] == p_.body[j]; }
   void sort_spatially();
   void deform_box();
@@ -227,6 +229,8 @@ class World {
   std::vector<ThorntonRandallState> pair_tr_, plane_tr_;
   std::vector<ContactHistory> pair_history_, plane_history_;
   bool use_tr() const { return s_.tangential == TangentialModel::thornton_randall; }
+  std::vector<std::size_t> split_;  // thread t's pairs have first particles in [split_[t], split_[t+1])
+  int split_threads_ = 0;
   std::vector<Vec3> built_at_;                 // positions at the last list build, moved with the cell
   Vec3 built_stretch_ = Vec3::Ones();          // the cell's stretch per axis since that build
   std::map<std::pair<int, int>, ContactRecord> finished_;  // records of pairs that left the list
