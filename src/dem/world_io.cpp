@@ -57,7 +57,15 @@ struct In {
     if constexpr (std::is_same_v<T, Vec3>) vec(x);
     else pod(x);
   }
-  void item(ContactState& c) { vec(c.tangential_force), pod(c.tangential_energy), pod(c.normal_force), pod(c.touching), pod(c.sliding); }
+  /// A bool from its byte: a damaged byte other than 0 or 1 must not become a bool (reading it is
+  /// undefined behaviour; UBSan caught load() reading one).
+  void flag(bool& b) {
+    std::uint8_t v = 0;
+    pod(v);
+    if (v > 1) throw std::runtime_error("checkpoint corrupt (a flag that is neither 0 nor 1)");
+    b = v == 1;
+  }
+  void item(ContactState& c) { vec(c.tangential_force), pod(c.tangential_energy), pod(c.normal_force), flag(c.touching), flag(c.sliding); }
   void item(ThorntonRandallState& t) { pod(t.branch), vec(t.axis), pod(t.turning_load), pod(t.turning_unload), pod(t.previous_normal); }
 };
 
@@ -94,7 +102,11 @@ void World::load(std::istream& is) {
   std::uint64_t bodies = 0;
   in.pod(bodies);
   if (bodies != bodies_.size()) throw std::runtime_error("the checkpoint has another number of rigid bodies");
-  for (RigidBody& b : bodies_) in.list(b.members), in.vec(b.velocity), in.pod(b.driven), in.vec(b.external_force), in.vec(b.contact_force), in.pod(b.mass);
+  for (RigidBody& b : bodies_) {
+    in.list(b.members), in.vec(b.velocity);
+    for (bool& d : b.driven) in.flag(d);
+    in.vec(b.external_force), in.vec(b.contact_force), in.pod(b.mass);
+  }
   in.pod(time_), in.pod(steps_), in.pod(dt_);
   in.list(original_);
   inverse_.clear();
