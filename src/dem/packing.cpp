@@ -105,11 +105,7 @@ void check(const World& w, const CompactionSettings& s) {
 void fire_step(World& w, FireState& state) {
   Particles& p = w.particles();
   const auto free = [&p](std::size_t i) { return p.motion[i] == Motion::free && p.body[i] < 0; };
-  // a grain's kinetic energy as World::energy() counts it (at t_n, the synchronized velocities)
-  const auto kinetic = [&w, &p](std::size_t i) {
-    if (p.motion[i] == Motion::fixed) return 0.0;
-    return 0.5 * p.mass[i] * w.synchronized_velocity(i).squaredNorm() + 0.5 * p.inertia[i] * w.synchronized_angular_velocity(i).squaredNorm();
-  };
+  const auto kinetic = [&w](std::size_t i) { return w.kinetic_energy(i); };  // as World::energy() sums it
   // over the threads, each sum in a fixed order (ordered_sum): the same bits for a thread count
   const bool parallel = p.size() >= 2048;
   // one pass for the four: power F·v, v·v, F·F and the kinetic energy before FIRE acts

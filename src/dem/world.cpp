@@ -95,9 +95,8 @@ World::World(Particles particles, std::vector<Material> materials, std::vector<P
   plan_thread_split();
   rebuild_pairs();
   for (const PairIndex& pr : pairs_) {
-    const double d = box_.minimum_image(p_.position[pr.j] - p_.position[pr.i]).norm();
-    const bool same_body = p_.body[static_cast<std::size_t>(pr.i)] >= 0 && p_.body[static_cast<std::size_t>(pr.i)] == p_.body[static_cast<std::size_t>(pr.j)];
-    if (!same_body && d < 0.5 * std::min(p_.radius[pr.i], p_.radius[pr.j]))
+    const double d = box_.minimum_image(p_.position[pr.j] - p_.position[pr.i]).norm();  // (one body's grains are not listed)
+    if (d < 0.5 * std::min(p_.radius[pr.i], p_.radius[pr.j]))
       throw std::invalid_argument("particles " + std::to_string(original_[static_cast<std::size_t>(pr.i)]) + " and " +
                                   std::to_string(original_[static_cast<std::size_t>(pr.j)]) +
                                   " overlap by more than half the smaller radius: two definitions of the same grain?");
@@ -190,7 +189,7 @@ std::size_t World::index_of(std::size_t original) const {
 void World::rebuild_pairs() {
   std::vector<PairIndex> fresh = build_pairs(p_.position, p_.radius, box_, skin_);
   // two grains of one rigid body do not interact: they are not listed
-  std::erase_if(fresh, [this](const PairIndex& pr) { return same_body(static_cast<std::size_t>(pr.i), static_cast<std::size_t>(pr.j)); });
+  drop_same_body(fresh);
   std::vector<ContactState> states(fresh.size());
   std::vector<ThorntonRandallState> tr(use_tr() ? fresh.size() : 0);
   std::vector<ContactHistory> history(s_.record_contacts ? fresh.size() : 0);
@@ -223,6 +222,10 @@ std::size_t World::first_pair_from(std::size_t particle) const {
   return static_cast<std::size_t>(at - pairs_.begin());
 }
 
+void World::drop_same_body(std::vector<PairIndex>& pairs) const {
+  std::erase_if(pairs, [this](const PairIndex& pr) { return same_body(static_cast<std::size_t>(pr.i), static_cast<std::size_t>(pr.j)); });
+}
+
 void World::plan_thread_split() {
   // the threads' shares of the first particles, set once from the grains as given (a resumed run
   // builds the same World first, so it gets the same split): equal shares of the pairs within a
@@ -234,7 +237,7 @@ void World::plan_thread_split() {
   split_.assign(static_cast<std::size_t>(split_threads_) + 1, p_.size());
   split_[0] = 0;
   std::vector<PairIndex> near = build_pairs(p_.position, p_.radius, box_, 2 * r_max_);
-  std::erase_if(near, [this](const PairIndex& pr) { return same_body(static_cast<std::size_t>(pr.i), static_cast<std::size_t>(pr.j)); });
+  drop_same_body(near);
   for (int t = 1; t < split_threads_ && !near.empty(); ++t)
     split_[static_cast<std::size_t>(t)] = static_cast<std::size_t>(near[near.size() * static_cast<std::size_t>(t) / static_cast<std::size_t>(split_threads_)].i);
 }
@@ -521,12 +524,14 @@ Vec3 World::synchronized_angular_velocity(std::size_t i) const {
   return p_.angular_velocity[i] + 0.5 * dt_ * p_.torque[i] / p_.inertia[i];
 }
 
+double World::kinetic_energy(std::size_t i) const {
+  if (p_.motion[i] == Motion::fixed) return 0.0;
+  return 0.5 * p_.mass[i] * synchronized_velocity(i).squaredNorm() + 0.5 * p_.inertia[i] * synchronized_angular_velocity(i).squaredNorm();
+}
+
 Energy World::energy() const {
   Energy e = energy_;
-  e.kinetic = ordered_sum(p_.size(), parallel_worthwhile(), [this](std::size_t i) {
-    if (p_.motion[i] == Motion::fixed) return 0.0;
-    return 0.5 * p_.mass[i] * synchronized_velocity(i).squaredNorm() + 0.5 * p_.inertia[i] * synchronized_angular_velocity(i).squaredNorm();
-  });
+  e.kinetic = ordered_sum(p_.size(), parallel_worthwhile(), [this](std::size_t i) { return kinetic_energy(i); });
   return e;
 }
 

@@ -153,6 +153,9 @@ class World {
   const PeriodicBox& box() const { return box_; }
   Vec3 synchronized_velocity(std::size_t i) const;
   Vec3 synchronized_angular_velocity(std::size_t i) const;
+  /// Grain i's kinetic energy at t_n (translation + rotation, synchronized velocities; 0 if fixed):
+  /// the term energy() sums.
+  double kinetic_energy(std::size_t i) const;
   Energy energy() const;
   /// Books `joules` taken out of (or, if negative, put into) the grains' motion by a scheme outside
   /// the integrator (the compaction's FIRE relaxation sets velocities), with the numerical damping.
@@ -195,6 +198,8 @@ class World {
   std::pair<std::size_t, std::size_t> pair_range(int part, int parts) const;
   /// Sets split_ (at construction): which first particles each thread's part of the pairs holds.
   void plan_thread_split();
+  /// Removes the pairs of two grains of one rigid body (they do not interact).
+  void drop_same_body(std::vector<PairIndex>& pairs) const;
   bool same_body(std::size_t i, std::size_t j) const { return p_.body[i] >= 0 && p_.body[i] == p_.body[j]; }
   void sort_spatially();
   void deform_box();
