@@ -102,7 +102,20 @@ void check(const World& w, const CompactionSettings& s) {
 
 }  // namespace
 
-void fire_step(World& w, FireState& state) {
+Vec3 andersen_piston_mass(const World& w) {
+  double grains_mass = 0;
+  for (double m : w.particles().mass) grains_mass += m;
+  Vec3 mass;
+  for (int a = 0; a < 3; ++a) mass[a] = grains_mass * std::pow(w.box().length(a) / (2 * std::numbers::pi), 2);
+  return mass;
+}
+
+Vec3 cell_force(const World& w, double target_stress) {
+  const PeriodicBox& b = w.box();
+  return w.elastic_virial() - Vec3::Constant(target_stress * b.length(0) * b.length(1) * b.length(2));
+}
+
+void fire_step(World& w, FireState& state, CellDof* cell) {
   Particles& p = w.particles();
   const auto free = [&p](std::size_t i) { return p.motion[i] == Motion::free && p.body[i] < 0; };
   const auto kinetic = [&w](std::size_t i) { return w.kinetic_energy(i); };  // as World::energy() sums it
@@ -114,7 +127,7 @@ void fire_step(World& w, FireState& state) {
     return free(i) ? Eigen::Vector4d(p.force[i].dot(p.velocity[i]), p.velocity[i].squaredNorm(), p.force[i].squaredNorm(), k)
                    : Eigen::Vector4d(0, 0, 0, k);
   });
-  const double power = sums[0], vv = sums[1], ff = sums[2], kinetic_before = sums[3];
+  const double power = sums[0] + (cell ? cell->force.dot(cell->rate) : 0.0), vv = sums[1], ff = sums[2], kinetic_before = sums[3];
   // the kinetic energy after FIRE is summed in the pass that sets the velocities, at the step the
   // World will have next (the synchronized velocities depend on it), as World::energy() would
   double kinetic_after = 0;
@@ -128,7 +141,12 @@ void fire_step(World& w, FireState& state) {
       if (free(i)) p.velocity[i] = (1 - alpha) * p.velocity[i] + mix * p.force[i];
       return kinetic(i);
     });
+    // the cell's rates turn towards its acceleration f_a / M_a (the axes' masses differ by L_a²)
+    const Vec3 cell_acceleration = cell ? Vec3(cell->force.cwiseQuotient(cell->mass)) : Vec3::Zero();
+    if (cell && cell_acceleration.squaredNorm() > 0)
+      cell->rate = (1 - alpha) * cell->rate + alpha * cell->rate.norm() / cell_acceleration.norm() * cell_acceleration;
   } else {
+    if (cell) cell->rate = Vec3::Zero();
     w.set_dt(std::max(0.5 * w.dt(), state.nominal_dt));
     state.alpha = 0.1, state.downhill_steps = 0;
     kinetic_after = ordered_sum(p.size(), parallel, [&](std::size_t i) {
@@ -190,41 +208,60 @@ CompactionResult compact_isotropic(World& w, const CompactionSettings& s) {
   // step: a cap of a multiple of the World's step put a larger step past stability, where FIRE stalls
   const FireState fresh{nominal_dt, std::max(1.0, s.fire_max_step * w.critical_step() / nominal_dt)};
   FireState fire = fresh;
+  const bool enthalpy = s.relax == CompactionSettings::Relax::enthalpy;
+  CellDof cell;  // enthalpy: the cell's strain rates, forces and piston masses
   for (out.steps = 0; out.steps < s.max_steps && !done; ++out.steps) {
     if (out.steps % every == 0) {
       const std::vector<World::Contact> contacts = w.contacts();  // once per evaluation: the stress and the unbalanced force
       const StressError e = stress_error(w, contacts, s.target_mean_stress);
       CompactionSettings::Progress pr{out.steps, "gas", solid_fraction(w), e.sigma.trace() / 3, 0, 0};
       if (phase == Phase::gas && (pr.solid_fraction >= s.quasi_static_from || pr.mean_stress >= 0.5 * s.target_mean_stress)) phase = Phase::approach;
-      if (phase == Phase::approach && e.largest < s.stress_tolerance) phase = Phase::relax, servo = false, relax_start = e.relative;
-      if (phase == Phase::relax && servo && off_aim(e, aim) < 0.5 * s.stress_tolerance) servo = false, fire = fresh, relax_start = e.relative;
-      if (phase == Phase::relax && !servo && e.largest > s.drift_limit) servo = true, aim = Vec3::Zero();
-      if (phase == Phase::relax && !servo) {
+      if (phase == Phase::approach && e.largest < s.stress_tolerance) {
+        phase = Phase::relax, servo = false, relax_start = e.relative;
+        if (enthalpy) cell = CellDof{Vec3::Zero(), Vec3::Zero(), andersen_piston_mass(w)};
+      }
+      const auto measure_stillness = [&] {
         const Energy en = w.energy();
         pr.unbalanced = unbalanced_force_ratio(w, contacts);
         pr.kinetic_to_elastic = en.elastic > 0 ? en.kinetic / en.elastic : 1e300;
-        const bool still = pr.unbalanced < s.max_unbalanced && pr.kinetic_to_elastic < s.max_kinetic_to_elastic;
-        // a relaxation whose stresses are out of the tolerance when it is nearly still (within
-        // early_restrain of the unbalanced-force limit, its square of the kinetic one) will not end
-        // at the target: restrain it then rather than relaxing it fully first
-        const double f = s.early_restrain;
-        const bool nearly_still = pr.unbalanced < f * s.max_unbalanced && pr.kinetic_to_elastic < f * f * s.max_kinetic_to_elastic;
-        if ((still || nearly_still) && e.largest >= s.stress_tolerance) {  // a minimum, or nearly, but not at the target
-          servo = true, ++out.restrains;
-          for (int a = 0; a < 3; ++a) aim[a] = std::clamp(s.aim_fraction * (relax_start[a] - e.relative[a]), -0.05, 0.05);
-        }
-        // the tests must keep holding for hold_steps of plain dynamics (no FIRE): a state FIRE has
-        // just quenched is not yet known to be static
-        held = still && !servo ? held + (held == 0 ? 1 : every) : 0;
-        if (held > 0) w.set_dt(nominal_dt);  // the hold is plain dynamics at the World's own step
+        return pr.unbalanced < s.max_unbalanced && pr.kinetic_to_elastic < s.max_kinetic_to_elastic;
+      };
+      if (phase == Phase::relax && enthalpy) {
+        // the enthalpy's minimum: still, and every normal stress at σ*; then held in a fixed cell
+        const bool at_minimum = measure_stillness() && e.largest < s.stress_tolerance;
+        held = at_minimum ? held + (held == 0 ? 1 : every) : 0;
+        if (held > 0) w.set_dt(nominal_dt), cell.rate = Vec3::Zero();
         done = held > s.hold_steps;
+      } else if (phase == Phase::relax) {
+        if (servo && off_aim(e, aim) < 0.5 * s.stress_tolerance) servo = false, fire = fresh, relax_start = e.relative;
+        if (!servo && e.largest > s.drift_limit) servo = true, aim = Vec3::Zero();
+        if (!servo) {
+          const bool still = measure_stillness();
+          // a relaxation whose stresses are out of the tolerance when it is nearly still (within
+          // early_restrain of the unbalanced-force limit, its square of the kinetic one) will not end
+          // at the target: restrain it then rather than relaxing it fully first
+          const double f = s.early_restrain;
+          const bool nearly_still = pr.unbalanced < f * s.max_unbalanced && pr.kinetic_to_elastic < f * f * s.max_kinetic_to_elastic;
+          if ((still || nearly_still) && e.largest >= s.stress_tolerance) {  // a minimum, or nearly, but not at the target
+            servo = true, ++out.restrains;
+            for (int a = 0; a < 3; ++a) aim[a] = std::clamp(s.aim_fraction * (relax_start[a] - e.relative[a]), -0.05, 0.05);
+          }
+          // the tests must keep holding for hold_steps of plain dynamics (no FIRE): a state FIRE has
+          // just quenched is not yet known to be static
+          held = still && !servo ? held + (held == 0 ? 1 : every) : 0;
+          if (held > 0) w.set_dt(nominal_dt);  // the hold is plain dynamics at the World's own step
+          done = held > s.hold_steps;
+        } else {
+          held = 0;
+        }
       } else {
         held = 0;
-        if (phase != Phase::relax) w.set_dt(nominal_dt);
+        w.set_dt(nominal_dt);
       }
       // while FIRE relaxes, a gentle servo (relax_gain) may follow the creep of the stresses
       const bool creep_servo = phase == Phase::relax && !servo && held == 0 && s.relax_gain > 0;
-      const Vec3 rate = phase == Phase::gas                 ? Vec3::Constant(-s.gas_rate)
+      const Vec3 rate = phase == Phase::relax && enthalpy   ? cell.rate
+                        : phase == Phase::gas               ? Vec3::Constant(-s.gas_rate)
                         : phase == Phase::approach || servo ? servo_rate(e, phase == Phase::relax ? aim : Vec3::Zero(), s.gain, s)
                         : creep_servo                       ? servo_rate(e, Vec3::Zero(), s.relax_gain, s)
                                                             : Vec3::Zero();
@@ -234,8 +271,16 @@ CompactionResult compact_isotropic(World& w, const CompactionSettings& s) {
       if (done) break;
     }
     (phase == Phase::gas ? out.gas_steps : phase == Phase::approach ? out.approach_steps : out.relax_steps) += 1;
+    const bool descending = phase == Phase::relax && held == 0;
+    const bool cell_moves = descending && enthalpy;
+    if (cell_moves) {  // the cell's leap-frog kick, with the forces at t_n
+      cell.force = cell_force(w, s.target_mean_stress);
+      cell.rate += w.dt() * cell.force.cwiseQuotient(cell.mass);
+      w.set_box_strain_rate(cell.rate);
+    }
     w.step();
-    if (phase == Phase::relax && held == 0) fire_step(w, fire);
+    if (cell_moves) cell.force = cell_force(w, s.target_mean_stress);
+    if (descending) fire_step(w, fire, cell_moves ? &cell : nullptr);
   }
   w.set_box_strain_rate(Vec3::Zero());
   w.set_dt(nominal_dt);

@@ -26,17 +26,24 @@ Particles sparse_random_packing(const LogNormalPsd& psd, const PeriodicBox& cell
 ///  approach  each axis is strained by its own servo, rate_a = gain (σ_aa - σ*)/σ* (shrinking while
 ///            below the target), capped at `quasi_static_rate`, so that the network forms at an
 ///            inertial number I = γ̇ d50 √(ρ/σ*) of at most the scene's (1e-3: quasi-static);
-///  relax     the grains relax in the fixed cell, FIRE (fire_step) taking the kinetic energy out,
-///            until the assembly is in static equilibrium: the unbalanced force ratio below
-///            `max_unbalanced` and the kinetic energy below `max_kinetic_to_elastic` of the elastic
-///            energy (Cundall's and YADE's stopping tests), both holding over `hold_steps` of plain
-///            dynamics, with every normal stress within `stress_tolerance` of the target. A relaxed
-///            state whose stresses have drifted out of it (the network rearranges: near jamming a
-///            frictionless packing creeps) is strained back by the servo and relaxed again
-///            ("restrains"); each axis is strained to within half the tolerance of σ* (1 + c), c
-///            the relative change of its stress over the last relaxation (|c| <= 5%), so that the
-///            next relaxation's drop lands it at the target.
+///  relax     FIRE (fire_step) takes the kinetic energy out until the assembly is in static
+///            equilibrium: the unbalanced force ratio below `max_unbalanced` and the kinetic energy
+///            below `max_kinetic_to_elastic` of the elastic energy (Cundall's and YADE's stopping
+///            tests), both holding over `hold_steps` of plain dynamics in a fixed cell, with every
+///            normal stress within `stress_tolerance` of the target. Two ways to hold σ* meanwhile:
+///   enthalpy the cell's three strains are degrees of freedom of the same FIRE descent,
+///            which minimizes the enthalpy H = U + σ* V over the grains' positions and the cell
+///            (Parrinello & Rahman 1981 with Andersen's 1980 piston; Dagois-Bohy et al. 2012,
+///            PRL 109:095703, and Guénolé et al. 2020, Comput. Mater. Sci. 175:109584, for FIRE at
+///            fixed pressure): at its minimum the forces balance and σ_aa = σ* on each axis;
+///   restrain (default) the grains relax in the fixed cell; a relaxed state whose stresses have drifted out
+///            of the tolerance (the network rearranges: near jamming a frictionless packing creeps)
+///            is strained back by the servo and relaxed again ("restrains"); each axis is strained
+///            to within half the tolerance of σ* (1 + c), c the relative change of its stress over
+///            the last relaxation (|c| <= 5%), so that the next relaxation's drop lands it at the
+///            target.
 struct CompactionSettings {
+  enum class Relax { enthalpy, restrain };
   double target_mean_stress = 416e3;  // σ*, Pa (the paper's)
   double gas_rate = 200;              // 1/s, shrinking rate of the gas phase
   double quasi_static_from = 0.60;    // solid fraction that ends the gas phase (below jamming, ~0.64)
@@ -47,6 +54,8 @@ struct CompactionSettings {
   double stress_tolerance = 0.01;
   long hold_steps = 1000;
   double fire_max_step = 1.5;  // FIRE's largest step over the critical (Rayleigh) step
+  Relax relax = Relax::restrain;
+  // of `restrain` only:
   double relax_gain = 0;       // 1/s: a servo of this gain follows the stresses while FIRE relaxes (0: fixed cell)
   double early_restrain = 1;   // restrain when within this factor of the stillness limits (1: only at a minimum)
   double drift_limit = 0.1;    // a relaxation whose stresses drift this far (relative) is strained back at once
@@ -94,12 +103,29 @@ struct FireState {
   double alpha = 0.1;
   long downhill_steps = 0;
 };
+/// The periodic cell as three more degrees of freedom of a FIRE descent of the enthalpy: each axis'
+/// strain rate ε̇_a (1/s) is driven by its generalized force f_a = -∂H/∂ε_a = virial_a - σ* V (J;
+/// World::elastic_virial) through a piston mass M_a (kg m²), M_a ε̈_a = f_a.
+struct CellDof {
+  Vec3 rate = Vec3::Zero();
+  Vec3 force = Vec3::Zero();
+  Vec3 mass = Vec3::Ones();
+};
+/// Andersen's (1980) choice of piston mass: the cell's own period along each axis, 2π √(M_a / K_a),
+/// is the time sound takes to cross it, L_a / c with c² = K_a / (grains' mass); so M_a = m L_a² / (2π)²,
+/// whatever the packing's stiffness K_a.
+Vec3 andersen_piston_mass(const World& w);
+/// f_a = virial_a - σ* V of the World's last force evaluation (J).
+Vec3 cell_force(const World& w, double target_stress);
+
 /// One FIRE update of the free grains' velocities after a step: with P = Σ F·v > 0 the velocity
 /// (a 3N vector) is turned towards the force, v ← (1 - α) v + α |v| F/|F|, and after 5 steps
 /// downhill the step grows by 1.1 and α shrinks by 0.99; with P <= 0 every velocity is set to zero,
 /// the step halves (not below the nominal one) and α restarts. The kinetic energy this removes is
-/// booked as numerical dissipation, so that the energy balance still closes.
-void fire_step(World& w, FireState& state);
+/// booked as numerical dissipation, so that the energy balance still closes. With `cell`, P adds
+/// f·ε̇ (W, as F·v) and the cell's rates are turned (in their own 3-space) and stopped likewise;
+/// the caller sets `cell->force` for the World's state first.
+void fire_step(World& w, FireState& state, CellDof* cell = nullptr);
 
 /// Runs the three phases above on a World whose box is periodic along x, y and z. The caller sets
 /// the friction (the paper compacts frictionless, then restores it). Throws std::invalid_argument

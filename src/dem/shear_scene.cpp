@@ -42,7 +42,7 @@ void read_packing(const Reader& rd, const toml::table& t, ShearScene& s) {
 
 void read_compaction(const Reader& rd, const toml::table& t, ShearScene& s) {
   rd.only_keys(t, "compaction", {"mean_stress", "gas_rate", "quasi_static_from", "inertial_number", "gain", "max_unbalanced", "max_kinetic_to_elastic",
-                                 "stress_tolerance", "max_steps", "hold_steps", "fire_max_step", "relax_gain", "early_restrain",
+                                 "stress_tolerance", "max_steps", "hold_steps", "fire_max_step", "relax", "relax_gain", "early_restrain",
                                  "drift_limit", "aim_fraction"});
   CompactionSettings& c = s.compaction;
   c.target_mean_stress = positive(rd, t, "mean_stress", c.target_mean_stress);
@@ -57,6 +57,11 @@ void read_compaction(const Reader& rd, const toml::table& t, ShearScene& s) {
   c.max_steps = static_cast<long>(positive(rd, t, "max_steps", static_cast<double>(c.max_steps)));
   c.hold_steps = static_cast<long>(positive(rd, t, "hold_steps", static_cast<double>(c.hold_steps)));
   c.fire_max_step = positive(rd, t, "fire_max_step", c.fire_max_step);
+  if (const auto relax = rd.text(t, "relax")) {
+    if (*relax == "enthalpy") c.relax = CompactionSettings::Relax::enthalpy;
+    else if (*relax == "restrain") c.relax = CompactionSettings::Relax::restrain;
+    else rd.fail(*t.get("relax"), "relax must be \"enthalpy\" or \"restrain\"");
+  }
   c.early_restrain = positive(rd, t, "early_restrain", c.early_restrain);
   if (c.early_restrain < 1) rd.fail(*t.get("early_restrain"), "early_restrain must be >= 1 (1: restrain only at a minimum)");
   c.drift_limit = positive(rd, t, "drift_limit", c.drift_limit);

@@ -6,7 +6,7 @@
 //                sparse_solid_fraction (0.25), expected_solid_fraction (0.65: sizes the sparse cell), seed
 //   [compaction] mean_stress (416e3), gas_rate (200 1/s), quasi_static_from (0.60), inertial_number (1e-3),
 //                gain (20 1/s), max_unbalanced (1e-3), max_kinetic_to_elastic (1e-6), stress_tolerance (0.01),
-//                hold_steps (1000), max_steps (CompactionSettings, packing.hpp)
+//                hold_steps (1000), relax (enthalpy | restrain), max_steps (CompactionSettings, packing.hpp)
 //   [shear]      vertical_stress (= mean_stress), inertial_number (1e-3), strain (0.2), platen_thickness
 //                (2 d50), snapshot_every (0.02), ramp_strain (0.002), servo_gain (0.2), settle_hold (500),
 //                settle_tolerance (0.02)

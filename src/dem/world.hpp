@@ -177,6 +177,10 @@ class World {
   };
   /// The touching grain-grain contacts (plane contacts are not included), for Eq. 3 and snapshots.
   std::vector<Contact> contacts() const;
+  /// Σ over the touching grain pairs of (elastic force on j) ⊙ (branch i → j) at the last force
+  /// evaluation, J: divided by the cell volume, the diagonal of Eq. 3's stress without the dashpots
+  /// (compression positive). The cell's strain ε_a changes the elastic energy by -virial_a dε_a.
+  Vec3 elastic_virial() const { return affine_virial_; }
 
   /// The whole dynamic state (particles, bodies, pair list with contact histories, records, energy
   /// accumulators, time), so that load() then step() continues bit for bit. Settings, materials

@@ -134,6 +134,12 @@ found = {
 }
 for label, args in found.items():
     expect_failure(label, args, os.path.basename(args[1]))
+# a compaction scheme that does not exist: refused with the key and the two it may be, nothing written
+small_scene = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "shear", "small.toml")
+expect_failure("shear scene with an unknown relax scheme",
+               ["shear", small_scene, "-o", os.path.join(work, "f3"), "--set", 'compaction.relax="sideways"'], "enthalpy")
+if os.path.exists(os.path.join(work, "f3")) and os.listdir(os.path.join(work, "f3")):
+    failures.append(f"shear with a bad relax scheme wrote {os.listdir(os.path.join(work, 'f3'))}")
 if os.path.exists(os.path.join(work, "ok.mhd")):
     ck_found = os.path.join(work, "found-version-byte.ck")
     shutil.copy(os.path.join(corpus, "fuzz_lbm_checkpoint", "found-version-byte.ck"), ck_found)

@@ -7,6 +7,8 @@
 #include <array>
 #include <cmath>
 #include <map>
+#include <numbers>
+#include <random>
 
 #include <gtest/gtest.h>
 
@@ -35,12 +37,20 @@ TEST(Packing, SparseRandomPlacementHasNoOverlapAndThePsd) {
   EXPECT_THROW(sparse_random_packing(psd, box, 0.5, 0, 2650, 1), std::invalid_argument);
 }
 
-TEST(Compaction, ReachesStaticEquilibriumAtTheTargetStress) {
+namespace shearperm::dem {
+// the parameter's name in the test log (gtest finds it by argument-dependent lookup)
+void PrintTo(CompactionSettings::Relax r, std::ostream* os) { *os << (r == CompactionSettings::Relax::enthalpy ? "enthalpy" : "restrain"); }
+}  // namespace shearperm::dem
+
+class CompactionRelax : public ::testing::TestWithParam<CompactionSettings::Relax> {};
+
+TEST_P(CompactionRelax, ReachesStaticEquilibriumAtTheTargetStress) {
   const LogNormalPsd psd = LogNormalPsd::from_d10(0.8e-3, 0.6e-3);
   Particles p = sparse_random_packing(psd, cube(6e-3), 0.2, 0, 2650, 5);
   Settings s;
   World w(p, {{"quartz", 29e9, 0.15, 2650, 0.0, 0.12}}, {}, cube(6e-3), s);  // frictionless, the paper's damping
   CompactionSettings c;
+  c.relax = GetParam();
   const CompactionResult r = compact_isotropic(w, c);
   ASSERT_TRUE(r.reached) << "unbalanced " << r.unbalanced << ", kinetic/elastic " << r.kinetic_to_elastic << " after " << r.steps << " steps";
   for (int a = 0; a < 3; ++a) EXPECT_NEAR(r.stress(a, a) / 416e3, 1, 0.01) << a;  // each normal stress, not only the mean
@@ -56,6 +66,68 @@ TEST(Compaction, ReachesStaticEquilibriumAtTheTargetStress) {
   const Energy e = w.energy();
   EXPECT_GT(e.external_work, 0);
   EXPECT_LT(std::abs(e.balance()), 0.05 * e.external_work) << e.balance() << " of " << e.external_work;
+  if (GetParam() == CompactionSettings::Relax::enthalpy) {
+    EXPECT_EQ(r.restrains, 0);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(BothWaysToHoldTheStress, CompactionRelax,
+                         ::testing::Values(CompactionSettings::Relax::enthalpy, CompactionSettings::Relax::restrain),
+                         [](const auto& info) { return info.param == CompactionSettings::Relax::enthalpy ? "enthalpy" : "restrain"; });
+
+// The enthalpy descent drives the cell by f_a = virial_a - σ* V; that is -∂H/∂ε_a only if the force
+// loop's virial is -∂U/∂ε_a, the derivative of the elastic energy under an affine strain of axis a.
+// Checked by central differences of the Hertz energy (2/5 k δ^{5/2} per contact) of worlds built
+// with the cell and the positions stretched by e^{±h}: a jittered FCC lattice of two sizes, squeezed
+// so that every neighbour overlaps, its contacts of every orientation and force.
+TEST(Compaction, ElasticVirialIsMinusTheStrainDerivativeOfTheElasticEnergy) {
+  const double r = 0.5e-3, spacing = 2 * r * std::sqrt(2.0) * (1 - 1e-3);  // cubic cell of the FCC lattice
+  const int n = 4;
+  const int basis[4][3] = {{0, 0, 0}, {1, 1, 0}, {1, 0, 1}, {0, 1, 1}};
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> jitter(-2e-4 * r, 2e-4 * r);
+  Particles p;
+  for (int cz = 0; cz < n; ++cz)
+    for (int cy = 0; cy < n; ++cy)
+      for (int cx = 0; cx < n; ++cx)
+        for (const auto& b : basis) {
+          const Vec3 x = spacing * (Vec3(cx, cy, cz) + 0.5 * Vec3(b[0], b[1], b[2]) + Vec3::Constant(0.25));
+          p.add(x + Vec3(jitter(rng), jitter(rng), jitter(rng)), r * (p.size() % 2 ? 1.0005 : 1.0), 0, 2650);
+        }
+  const PeriodicBox box = cube(n * spacing);
+  const std::vector<Material> quartz{{"quartz", 29e9, 0.15, 2650, 0.0, 0.12}};
+  const auto stretched = [&](int axis, double strain) {
+    const double factor = std::exp(strain);
+    Particles q = p;
+    PeriodicBox b = box;
+    for (Vec3& x : q.position) x[axis] = b.lo[axis] + (x[axis] - b.lo[axis]) * factor;
+    b.hi[axis] = b.lo[axis] + b.length(axis) * factor;
+    return World(q, quartz, {}, b, Settings{});
+  };
+  const World w(p, quartz, {}, box, Settings{});
+  ASSERT_EQ(w.touching(), 6u * p.size());  // all 12 neighbours of every grain
+  const double h = 1e-7;                   // of the ~1e-3 relative overlaps
+  for (int a = 0; a < 3; ++a) {
+    const double derivative = (stretched(a, h).energy().elastic - stretched(a, -h).energy().elastic) / (2 * h);
+    EXPECT_GT(w.elastic_virial()[a], 0) << a;  // compression positive
+    EXPECT_NEAR(-derivative / w.elastic_virial()[a], 1, 1e-6) << a;
+  }
+  // and divided by the volume it is the diagonal of Eq. 3's stress of the same (still) contacts
+  const Eigen::Matrix3d sigma = world_stress(w);
+  for (int a = 0; a < 3; ++a) EXPECT_NEAR(w.elastic_virial()[a] / std::pow(n * spacing, 3) / sigma(a, a), 1, 1e-9) << a;
+}
+
+TEST(Compaction, AndersenPistonMassIsTheGrainsMassTimesTheCellLengthOverTwoPiSquared) {
+  Particles p;
+  p.add(Vec3(1e-3, 1e-3, 1e-3), 0.5e-3, 0, 2650);
+  p.add(Vec3(3e-3, 3e-3, 3e-3), 0.4e-3, 0, 2650);
+  PeriodicBox box = cube(4e-3);
+  box.hi[1] = box.lo[1] + 8e-3;
+  const World w(p, {{"quartz", 29e9, 0.15, 2650, 0.0, 0.12}}, {}, box, Settings{});
+  const double mass = 2650 * 4.0 / 3.0 * std::numbers::pi * (std::pow(0.5e-3, 3) + std::pow(0.4e-3, 3));
+  const Vec3 m = andersen_piston_mass(w);
+  EXPECT_NEAR(m[0] / (mass * std::pow(4e-3 / (2 * std::numbers::pi), 2)), 1, 1e-12);
+  EXPECT_NEAR(m[1] / (mass * std::pow(8e-3 / (2 * std::numbers::pi), 2)), 1, 1e-12);
 }
 
 TEST(Compaction, RefusesACellThatIsNotPeriodic) {
