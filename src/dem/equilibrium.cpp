@@ -6,13 +6,17 @@
 namespace shearperm::dem {
 
 double unbalanced_force_ratio(const std::vector<Vec3>& grain_resultants, const std::vector<Vec3>& contact_forces) {
-  if (grain_resultants.empty()) throw std::invalid_argument("unbalanced force: no grains");
   double resultant = 0, contact = 0;
   for (const Vec3& f : grain_resultants) resultant += f.norm();
   for (const Vec3& f : contact_forces) contact += f.norm();
-  resultant /= static_cast<double>(grain_resultants.size());
-  if (contact_forces.empty() || contact == 0) return resultant == 0 ? 0.0 : std::numeric_limits<double>::infinity();
-  return resultant / (contact / static_cast<double>(contact_forces.size()));
+  return unbalanced_force_ratio(resultant, grain_resultants.size(), contact, contact_forces.size());
+}
+
+double unbalanced_force_ratio(double resultant_sum, std::size_t grains, double contact_sum, std::size_t contacts) {
+  if (grains == 0) throw std::invalid_argument("unbalanced force: no grains");
+  const double resultant = resultant_sum / static_cast<double>(grains);
+  if (contacts == 0 || contact_sum == 0) return resultant == 0 ? 0.0 : std::numeric_limits<double>::infinity();
+  return resultant / (contact_sum / static_cast<double>(contacts));
 }
 
 ContactNetwork contact_network(std::size_t grains, const std::vector<std::pair<int, int>>& pairs, int min_contacts) {

@@ -21,6 +21,8 @@ namespace shearperm::dem {
 /// Mean |resultant| over the grains over mean |contact force|. Throws std::invalid_argument for an
 /// empty grain list; returns 0 for no contacts and no resultant, +inf for no contacts but a resultant.
 double unbalanced_force_ratio(const std::vector<Vec3>& grain_resultants, const std::vector<Vec3>& contact_forces);
+/// The same from the sums Σ|resultant| over `grains` grains and Σ|contact force| over `contacts`.
+double unbalanced_force_ratio(double resultant_sum, std::size_t grains, double contact_sum, std::size_t contacts);
 
 struct ContactNetwork {
   double coordination = 0;             // 2 contacts / grains, all grains

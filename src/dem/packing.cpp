@@ -56,23 +56,22 @@ Particles sparse_random_packing(const LogNormalPsd& psd, const PeriodicBox& cell
 Eigen::Matrix3d world_stress(const World& w) { return world_stress(w, w.contacts()); }
 
 Eigen::Matrix3d world_stress(const World& w, const std::vector<World::Contact>& contacts) {
-  std::vector<BranchForce> forces;
-  forces.reserve(contacts.size());
-  for (const World::Contact& c : contacts) forces.push_back({c.branch, c.force_on_j});
+  // read in place, not copied: the compaction evaluates it every few steps
   const PeriodicBox& b = w.box();
-  return contact_stress(forces, b.length(0) * b.length(1) * b.length(2));
+  return contact_stress(contacts, b.length(0) * b.length(1) * b.length(2), [](const World::Contact& c) -> const Vec3& { return c.branch; },
+                        [](const World::Contact& c) -> const Vec3& { return c.force_on_j; });
 }
 
 double unbalanced_force_ratio(const World& w) { return unbalanced_force_ratio(w, w.contacts()); }
 
 double unbalanced_force_ratio(const World& w, const std::vector<World::Contact>& contacts) {
   const Particles& p = w.particles();
-  std::vector<Vec3> resultants, contact_forces;
+  double resultant = 0, contact = 0;
+  std::size_t grains = 0;
   for (std::size_t i = 0; i < p.size(); ++i)
-    if (p.motion[i] == Motion::free && p.body[i] < 0) resultants.push_back(p.force[i]);
-  contact_forces.reserve(contacts.size());
-  for (const World::Contact& c : contacts) contact_forces.push_back(c.force_on_j);
-  return unbalanced_force_ratio(resultants, contact_forces);
+    if (p.motion[i] == Motion::free && p.body[i] < 0) resultant += p.force[i].norm(), ++grains;
+  for (const World::Contact& c : contacts) contact += c.force_on_j.norm();
+  return unbalanced_force_ratio(resultant, grains, contact, contacts.size());
 }
 
 ContactNetwork contact_network(const World& w) {
@@ -210,9 +209,10 @@ CompactionResult compact_isotropic(World& w, const CompactionSettings& s) {
   FireState fire = fresh;
   const bool enthalpy = s.relax == CompactionSettings::Relax::enthalpy;
   CellDof cell;  // enthalpy: the cell's strain rates, forces and piston masses
+  std::vector<World::Contact> contacts;  // refilled at each evaluation (its capacity kept: no page faults)
   for (out.steps = 0; out.steps < s.max_steps && !done; ++out.steps) {
     if (out.steps % every == 0) {
-      const std::vector<World::Contact> contacts = w.contacts();  // once per evaluation: the stress and the unbalanced force
+      w.contacts(contacts);  // once per evaluation: the stress and the unbalanced force
       const StressError e = stress_error(w, contacts, s.target_mean_stress);
       CompactionSettings::Progress pr{out.steps, "gas", solid_fraction(w), e.sigma.trace() / 3, 0, 0};
       if (phase == Phase::gas && (pr.solid_fraction >= s.quasi_static_from || pr.mean_stress >= 0.5 * s.target_mean_stress)) phase = Phase::approach;

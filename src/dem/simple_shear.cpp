@@ -67,7 +67,8 @@ void SimpleShear::update_stiffness() {
   // K = Σ dF_n/dδ n_y² over the top platen's contacts with free grains; Hertz: dF/dδ = 3F/(2δ)
   const Particles& p = world_.particles();
   stiffness_ = 0;
-  for (const World::Contact& c : world_.contacts()) {
+  world_.contacts(contacts_);
+  for (const World::Contact& c : contacts_) {
     const bool top_i = platen_[static_cast<std::size_t>(c.i)] == Platen::top, top_j = platen_[static_cast<std::size_t>(c.j)] == Platen::top;
     if (top_i == top_j) continue;
     const double reach = p.radius[world_.index_of(static_cast<std::size_t>(c.i))] + p.radius[world_.index_of(static_cast<std::size_t>(c.j))];

@@ -81,6 +81,7 @@ class SimpleShear {
   std::size_t free_grains_ = 0;  // grains in neither platen
   Vec3 displacement_ = Vec3::Zero();  // of the top platen since the start of shear
   double stiffness_ = 0;              // K, N/m
+  std::vector<World::Contact> contacts_;  // update_stiffness' buffer, refilled (its capacity kept: no page faults)
   double integral_speed_ = 0;         // m/s, the servo's integral term
   long shear_steps_ = 0, servo_steps_ = 0;
 };

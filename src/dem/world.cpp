@@ -571,6 +571,12 @@ std::vector<ContactRecord> World::contact_records() const {
 
 std::vector<World::Contact> World::contacts() const {
   std::vector<Contact> out;
+  contacts(out);
+  return out;
+}
+
+void World::contacts(std::vector<Contact>& out) const {
+  out.clear();
   for (std::size_t k = 0; k < pairs_.size(); ++k) {
     const ContactState& st = pair_state_[k];
     if (!st.touching) continue;
@@ -585,7 +591,6 @@ std::vector<World::Contact> World::contacts() const {
     c.sliding = st.sliding;
     out.push_back(c);
   }
-  return out;
 }
 
 std::size_t World::touching() const {

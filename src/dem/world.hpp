@@ -177,6 +177,8 @@ class World {
   };
   /// The touching grain-grain contacts (plane contacts are not included), for Eq. 3 and snapshots.
   std::vector<Contact> contacts() const;
+  /// The same into `out` (cleared first; its capacity is kept, for callers that ask every few steps).
+  void contacts(std::vector<Contact>& out) const;
   /// Σ over the touching grain pairs of (elastic force on j) ⊙ (branch i → j) at the last force
   /// evaluation, J: divided by the cell volume, the diagonal of Eq. 3's stress without the dashpots
   /// (compression positive). The cell's strain ε_a changes the elastic energy by -virial_a dε_a.
