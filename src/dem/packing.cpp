@@ -188,7 +188,10 @@ CompactionResult compact_isotropic(World& w, const CompactionSettings& s) {
   check(w, s);
   CompactionResult out;
   enum class Phase { gas, approach, relax } phase = Phase::gas;
-  // relax: the servo is off while FIRE finds the static equilibrium of the grains in the fixed cell
+  // relax, enthalpy: the cell's strains descend with the grains (CellDof, fire_step), kicked by
+  // f = virial - σ* V each step, and stop with them; no servo. Measured on the default scene, the
+  // packing creeps (φ 0.652 -> 0.654) at the same pace in steps as below, but no cycles are added.
+  // relax, restrain: the servo is off while FIRE finds the static equilibrium of the grains in the fixed cell
   // (a fixed energy landscape; a moving cell keeps setting off rearrangements, and near jamming they
   // never die out). A minimum whose stresses have drifted out of the tolerance is strained back by
   // the servo, and relaxed again; a drift beyond drift_limit (10%) brings the servo back at once
