@@ -87,7 +87,7 @@ nlohmann::json resolved_scene(const dem::ShearScene& sc, const std::vector<std::
                           {"max_unbalanced", c.max_unbalanced}, {"max_kinetic_to_elastic", c.max_kinetic_to_elastic},
                           {"stress_tolerance", c.stress_tolerance}, {"measure_every", c.measure_every}, {"max_steps", c.max_steps},
                           {"hold_steps", c.hold_steps}, {"fire_max_step", c.fire_max_step},
-                          {"relax", c.relax == dem::CompactionSettings::Relax::enthalpy ? "enthalpy" : "restrain"},
+                          {"relax", dem::CompactionSettings::name(c.relax)},
                           {"relax_gain", c.relax_gain}, {"early_restrain", c.early_restrain},
                           {"drift_limit", c.drift_limit}, {"aim_fraction", c.aim_fraction}}},
           {"shear", {{"vertical_stress", sh.vertical_stress}, {"inertial_number", sc.inertial_number}, {"shear_rate", sh.shear_rate},

@@ -221,7 +221,7 @@ CompactionResult compact_isotropic(World& w, const CompactionSettings& s) {
       if (phase == Phase::gas && (pr.solid_fraction >= s.quasi_static_from || pr.mean_stress >= 0.5 * s.target_mean_stress)) phase = Phase::approach;
       if (phase == Phase::approach && e.largest < s.stress_tolerance) {
         phase = Phase::relax, servo = false, relax_start = e.relative;
-        if (enthalpy) cell = CellDof{Vec3::Zero(), Vec3::Zero(), andersen_piston_mass(w)};
+        if (enthalpy) cell = CellDof{Vec3::Zero(), cell_force(w, s.target_mean_stress), andersen_piston_mass(w)};
       }
       const auto measure_stillness = [&] {
         const Energy en = w.energy();
@@ -276,13 +276,13 @@ CompactionResult compact_isotropic(World& w, const CompactionSettings& s) {
     (phase == Phase::gas ? out.gas_steps : phase == Phase::approach ? out.approach_steps : out.relax_steps) += 1;
     const bool descending = phase == Phase::relax && held == 0;
     const bool cell_moves = descending && enthalpy;
-    if (cell_moves) {  // the cell's leap-frog kick, with the forces at t_n
-      cell.force = cell_force(w, s.target_mean_stress);
+    if (cell_moves) {  // the cell's leap-frog kick, with the forces at t_n (cell.force: of the state now)
       cell.rate += w.dt() * cell.force.cwiseQuotient(cell.mass);
       w.set_box_strain_rate(cell.rate);
     }
     w.step();
-    if (cell_moves) cell.force = cell_force(w, s.target_mean_stress);
+    // once per step, after the forces: FIRE reads it, and the next kick (FIRE changes only velocities)
+    if (phase == Phase::relax && enthalpy) cell.force = cell_force(w, s.target_mean_stress);
     if (descending) fire_step(w, fire, cell_moves ? &cell : nullptr);
   }
   w.set_box_strain_rate(Vec3::Zero());

@@ -44,6 +44,8 @@ Particles sparse_random_packing(const LogNormalPsd& psd, const PeriodicBox& cell
 ///            target.
 struct CompactionSettings {
   enum class Relax { enthalpy, restrain };
+  /// "enthalpy" or "restrain", as the scene key spells it.
+  static const char* name(Relax r) { return r == Relax::enthalpy ? "enthalpy" : "restrain"; }
   double target_mean_stress = 416e3;  // σ*, Pa (the paper's)
   double gas_rate = 200;              // 1/s, shrinking rate of the gas phase
   double quasi_static_from = 0.60;    // solid fraction that ends the gas phase (below jamming, ~0.64)

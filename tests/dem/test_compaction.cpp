@@ -39,7 +39,7 @@ TEST(Packing, SparseRandomPlacementHasNoOverlapAndThePsd) {
 
 namespace shearperm::dem {
 // the parameter's name in the test log (gtest finds it by argument-dependent lookup)
-void PrintTo(CompactionSettings::Relax r, std::ostream* os) { *os << (r == CompactionSettings::Relax::enthalpy ? "enthalpy" : "restrain"); }
+void PrintTo(CompactionSettings::Relax r, std::ostream* os) { *os << CompactionSettings::name(r); }
 }  // namespace shearperm::dem
 
 class CompactionRelax : public ::testing::TestWithParam<CompactionSettings::Relax> {};
@@ -73,7 +73,7 @@ TEST_P(CompactionRelax, ReachesStaticEquilibriumAtTheTargetStress) {
 
 INSTANTIATE_TEST_SUITE_P(BothWaysToHoldTheStress, CompactionRelax,
                          ::testing::Values(CompactionSettings::Relax::enthalpy, CompactionSettings::Relax::restrain),
-                         [](const auto& info) { return info.param == CompactionSettings::Relax::enthalpy ? "enthalpy" : "restrain"; });
+                         ::testing::PrintToStringParamName());
 
 // The enthalpy descent drives the cell by f_a = virial_a - σ* V; that is -∂H/∂ε_a only if the force
 // loop's virial is -∂U/∂ε_a, the derivative of the elastic energy under an affine strain of axis a.
