@@ -150,7 +150,7 @@ void World::sort_spatially() {
   original_.resize(n);
   for (std::size_t i = 0; i < n; ++i) original_[i] = static_cast<std::int32_t>(i);
   if (n < kSpatialSortMin) return;
-  // cells of the interaction range, in z, y, x order: neighbours in space become neighbours in memory,
+  // cells of the interaction range, slowest axis first (below): neighbours in space become neighbours in memory,
   // so the force loop finds particle j in the cache (LIGGGHTS and LAMMPS sort atoms the same way)
   // (the cell is that of the default skin, 0.2 r_min, whatever the skin: the skin is a speed knob
   // that leaves the results' bits alone, and the grains' order would change them)
@@ -159,11 +159,20 @@ void World::sort_spatially() {
   Vec3 lo = p_.position[0], hi = p_.position[0];
   for (const Vec3& x : p_.position) lo = lo.cwiseMin(x), hi = hi.cwiseMax(x);
   const double cell = 2 * r_max + kDefaultSkin * r_min;
+  // the slowest axis of the order is z, unless z is periodic and another axis is not (the shear's y,
+  // between the platens): no pairs cross that axis's faces, so equal shares of the pairs cost alike
+  // on every thread (with z slowest the first thread's pairs across the periodic z face reached the
+  // far end of the arrays). The other two follow in the order z, y, x.
+  int slow = 2;
+  if (box_.periodic[2]) slow = !box_.periodic[1] ? 1 : !box_.periodic[0] ? 0 : 2;
+  std::array<int, 2> rest{};
+  for (int a = 2, k = 0; a >= 0; --a)
+    if (a != slow) rest[static_cast<std::size_t>(k++)] = a;
   std::vector<std::uint64_t> key(n);
   for (std::size_t i = 0; i < n; ++i) {
     const Vec3 c = (p_.position[i] - lo) / cell;
-    const auto cx = static_cast<std::uint64_t>(c.x()), cy = static_cast<std::uint64_t>(c.y()), cz = static_cast<std::uint64_t>(c.z());
-    key[i] = (cz << 42) | (cy << 21) | cx;
+    const auto cs = static_cast<std::uint64_t>(c[slow]), cm = static_cast<std::uint64_t>(c[rest[0]]), cf = static_cast<std::uint64_t>(c[rest[1]]);
+    key[i] = (cs << 42) | (cm << 21) | cf;
   }
   std::vector<std::size_t> order(n);
   for (std::size_t i = 0; i < n; ++i) order[i] = i;
@@ -231,7 +240,7 @@ void World::plan_thread_split() {
   // builds the same World first, so it gets the same split): equal shares of the pairs within a
   // widened reach (a skin of 2 r_max, whatever the list's: the split must not depend on the skin),
   // which counts the neighbours of a gas too. Equal shares of the particles would not do: the
-  // pairs across the periodic face of the sort's slowest axis all belong to the first particles
+  // pairs across the periodic face of the sort's slowest axis (where it is periodic) all belong to the first particles
   // (on the default scene's 8 mm depth the first of two threads was ~16% slower)
   split_threads_ = parallel_worthwhile() ? omp_get_max_threads() : 1;
   split_.assign(static_cast<std::size_t>(split_threads_) + 1, p_.size());
