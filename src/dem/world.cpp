@@ -5,6 +5,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -134,6 +135,16 @@ void fold_history(std::map<std::pair<int, int>, ContactRecord>& records, int i, 
   r.max_normal_force = std::max(r.max_normal_force, h.max_normal_force);
 }
 
+/// The spatial sort's axes, slowest first: z, y, x, unless z is periodic and another axis is not
+/// (the shear's y, between the platens); that axis then comes first. No pairs cross its faces, so
+/// equal shares of the pairs cost alike on every thread (with z slowest, the first thread's pairs
+/// across the periodic z face reached the far end of the arrays).
+std::array<int, 3> sort_axes(const PeriodicBox& box) {
+  if (box.periodic[2] && !box.periodic[1]) return {1, 2, 0};
+  if (box.periodic[2] && !box.periodic[0]) return {0, 2, 1};
+  return {2, 1, 0};
+}
+
 /// Applies `order` (new position k holds old element order[k]) to one array.
 template <class T>
 void permute(std::vector<T>& v, const std::vector<std::size_t>& order) {
@@ -150,29 +161,21 @@ void World::sort_spatially() {
   original_.resize(n);
   for (std::size_t i = 0; i < n; ++i) original_[i] = static_cast<std::int32_t>(i);
   if (n < kSpatialSortMin) return;
-  // cells of the interaction range, slowest axis first (below): neighbours in space become neighbours in memory,
+  // cells of the interaction range, slowest axis first (sort_axes): neighbours in space become neighbours in memory,
   // so the force loop finds particle j in the cache (LIGGGHTS and LAMMPS sort atoms the same way)
   // (the cell is that of the default skin, 0.2 r_min, whatever the skin: the skin is a speed knob
   // that leaves the results' bits alone, and the grains' order would change them)
   double r_max = 0, r_min = 1e300;
   for (double r : p_.radius) r_max = std::max(r_max, r), r_min = std::min(r_min, r);
-  Vec3 lo = p_.position[0], hi = p_.position[0];
-  for (const Vec3& x : p_.position) lo = lo.cwiseMin(x), hi = hi.cwiseMax(x);
+  Vec3 lo = p_.position[0];
+  for (const Vec3& x : p_.position) lo = lo.cwiseMin(x);
   const double cell = 2 * r_max + kDefaultSkin * r_min;
-  // the slowest axis of the order is z, unless z is periodic and another axis is not (the shear's y,
-  // between the platens): no pairs cross that axis's faces, so equal shares of the pairs cost alike
-  // on every thread (with z slowest the first thread's pairs across the periodic z face reached the
-  // far end of the arrays). The other two follow in the order z, y, x.
-  int slow = 2;
-  if (box_.periodic[2]) slow = !box_.periodic[1] ? 1 : !box_.periodic[0] ? 0 : 2;
-  std::array<int, 2> rest{};
-  for (int a = 2, k = 0; a >= 0; --a)
-    if (a != slow) rest[static_cast<std::size_t>(k++)] = a;
+  const std::array<int, 3> axis = sort_axes(box_);
   std::vector<std::uint64_t> key(n);
   for (std::size_t i = 0; i < n; ++i) {
     const Vec3 c = (p_.position[i] - lo) / cell;
-    const auto cs = static_cast<std::uint64_t>(c[slow]), cm = static_cast<std::uint64_t>(c[rest[0]]), cf = static_cast<std::uint64_t>(c[rest[1]]);
-    key[i] = (cs << 42) | (cm << 21) | cf;
+    const auto slow = static_cast<std::uint64_t>(c[axis[0]]), middle = static_cast<std::uint64_t>(c[axis[1]]), fast = static_cast<std::uint64_t>(c[axis[2]]);
+    key[i] = (slow << 42) | (middle << 21) | fast;
   }
   std::vector<std::size_t> order(n);
   for (std::size_t i = 0; i < n; ++i) order[i] = i;
