@@ -36,7 +36,7 @@ shearperm_gtest(test_micro SOURCES micro/test_micro.cpp micro/test_profiles.cpp 
 
 shearperm_gtest(test_upscale SOURCES upscale/test_darcy_fem.cpp upscale/test_kozeny_carman.cpp LIBS shearperm_upscale)
 
-shearperm_gtest(test_pipeline SOURCES pipeline/test_pipeline.cpp LIBS shearperm_pipeline)
+shearperm_gtest(test_pipeline SOURCES pipeline/test_pipeline.cpp pipeline/test_stage_graph.cpp LIBS shearperm_pipeline)
 
 # Python scripts run on the shearperm binary (Debian's python3, see SHEARPERM_PYTHON)
 function(shearperm_script_test name script label timeout)

@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <ctime>
 #include <fstream>
 #include <thread>
@@ -14,6 +15,7 @@
 #include <omp.h>
 
 #include "common.hpp"
+#include "core/code_version.hpp"
 #include "pipeline/campaign.hpp"
 
 namespace shearperm::app {
@@ -56,10 +58,20 @@ nlohmann::json provenance(const std::string& scene) {
           {"date", date}};
 }
 
-std::string stage_list() {
-  std::string list;
-  for (const std::string& s : pipeline::campaign_stages()) list += (list.empty() ? "" : ", ") + s;
-  return list;
+/// SHEARPERM_CODE_SALT=unit[,unit...]: those code units' hashes salted, as an upgraded binary's
+/// would differ (a test's stand-in for a new build; unset in normal use).
+std::map<std::string, std::string> salted_code() {
+  const char* salt = std::getenv("SHEARPERM_CODE_SALT");
+  if (!salt || !*salt) return {};
+  std::map<std::string, std::string> code = source_hashes();
+  std::string list = salt;
+  for (std::size_t at = 0; at <= list.size();) {
+    const std::size_t comma = std::min(list.find(',', at), list.size());
+    const std::string unit = list.substr(at, comma - at);
+    if (!unit.empty()) code[unit] = unit_hash(code, unit) + "+salt";
+    at = comma + 1;
+  }
+  return code;
 }
 
 }  // namespace
@@ -68,17 +80,20 @@ Subcommand add_reproduce(CLI::App& root, const GlobalOptions& global) {
   struct Options {
     std::string scene, out, from, only;
     std::vector<std::string> overrides;
+    bool dry_run = false;
   };
   auto o = std::make_shared<Options>();
   CLI::App* cmd = root.add_subcommand("reproduce", "the paper's campaign: shear, unit cells over strain, pore measures, LBM, upscaling, Kozeny-Carman, results.json");
   cmd->add_option("scene", o->scene, "scene file SCENE.toml (its [campaign] section, docs/formats.md)")->required()->check(CLI::ExistingFile);
   cmd->add_option("-o,--output", o->out, "campaign directory OUT/")->required();
-  cmd->add_option("--from", o->from, "rerun this stage and every later one (" + stage_list() + ")");
+  cmd->add_option("--from", o->from, "rerun this stage and every later one (" + pipeline::stage_list() + ")");
   cmd->add_option("--only", o->only, "run this stage alone (the earlier ones must be up to date)");
   cmd->add_option("--set", o->overrides, "override a scene key, e.g. --set campaign.voxel=0.05e-3");
+  cmd->add_flag("--dry-run", o->dry_run, "print which stages would rerun and why (which input, parameter or code changed); run and write nothing");
   return {cmd, [o, &global] {
     pipeline::CampaignRequest r;
     r.scene = o->scene, r.out = o->out, r.overrides = o->overrides, r.from = o->from, r.only = o->only, r.quiet = global.quiet;
+    r.dry_run = o->dry_run, r.code = salted_code();
     r.run_shear = [o, &global](const std::filesystem::path& run_dir, bool resume) {
       ShearOptions s;
       s.scene = o->scene, s.output = run_dir.string(), s.resume = resume;
@@ -97,7 +112,14 @@ Subcommand add_reproduce(CLI::App& root, const GlobalOptions& global) {
     r.run_report = [&global](const std::filesystem::path& out) { make_report(out, global.quiet); };
     r.report_fingerprint = report_generator_fingerprint();
     r.provenance = provenance(o->scene);
-    emit_json(pipeline::run_campaign(r), "");
+    const nlohmann::json result = pipeline::run_campaign(r);
+    if (r.dry_run && !global.quiet)
+      for (const auto& s : result.at("stages")) {
+        std::string why;
+        for (const auto& w : s.at("why")) why += (why.empty() ? "" : "; ") + w.get<std::string>();
+        std::fprintf(stderr, "%-12s %-6s %s\n", s.at("stage").get<std::string>().c_str(), s.at("action").get<std::string>().c_str(), why.c_str());
+      }
+    emit_json(result, "");
   }};
 }
 

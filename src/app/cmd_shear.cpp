@@ -16,6 +16,7 @@
 
 #include "common.hpp"
 #include "core/atomic_file.hpp"
+#include "core/code_version.hpp"
 #include "core/csv_table.hpp"
 #include "core/error.hpp"
 #include "pipeline/campaign_settings.hpp"
@@ -214,6 +215,14 @@ nlohmann::json strength(const fs::path& history_path, double final_strain) {
           {"paper", {{"peak_friction_angle_deg", 33.6}, {"peak_strain", 0.044}, {"residual_friction_angle_deg", 22.2}}}};
 }
 
+/// The hashes of the code the shear ran (core/code_version.hpp): with the scene's fingerprint, what
+/// lets `reproduce` adopt this run.
+nlohmann::json shear_code() {
+  nlohmann::json code = nlohmann::json::object();
+  for (const char* unit : {"core", "dem", "micro", "shear", "particles_io"}) code[unit] = unit_hash(source_hashes(), unit);
+  return code;
+}
+
 }  // namespace
 
 nlohmann::json run_shear(const ShearOptions& opt, bool quiet) {
@@ -338,7 +347,8 @@ nlohmann::json run_shear(const ShearOptions& opt, bool quiet) {
                             {"particle_steps_per_s", loop_s > 0 ? static_cast<double>(sh.world().particles().size() * static_cast<std::size_t>(steps_run)) / loop_s : 0.0},
                             {"threads", omp_get_max_threads()},
                             // the scene as run (overrides applied, [campaign] left out): lets `reproduce` adopt this run
-                            {"scene_fingerprint", pipeline::fingerprint_of(pipeline::shear_scene_text(opt.scene, opt.overrides))}};
+                            {"scene_fingerprint", pipeline::fingerprint_of(pipeline::shear_scene_text(opt.scene, opt.overrides))},
+                            {"code", shear_code()}};
   try {
     summary["band"] = analyse_shear_run(run, MicroOptions{});
   } catch (const std::exception& e) {

@@ -57,27 +57,27 @@ fs::path fresh_dir(const std::string& name) {
 TEST(StageLedger, SkipsOnlyWhatFinishedUnderTheSameFingerprint) {
   const fs::path out = fresh_dir("stages");
   {
-    StageLedger ledger(out);
+    StageLedger ledger(out, nlohmann::json::array());
     EXPECT_FALSE(ledger.up_to_date("perm", "a"));
-    ledger.record("perm", "a", true, 1.5, 4, 0);
+    ledger.record("perm", "a", StageBasis{}, true, 1.5, 4, 0);
     EXPECT_TRUE(ledger.up_to_date("perm", "a"));
     EXPECT_FALSE(ledger.up_to_date("perm", "b"));
   }
-  StageLedger reread(out);  // from stages.json
+  StageLedger reread(out, nlohmann::json::array());  // from stages.json
   EXPECT_TRUE(reread.up_to_date("perm", "a"));
   EXPECT_EQ(reread.stages()["perm"]["jobs_run"], 4);
-  reread.record("perm", "a", false, 0.0);  // skipped on a rerun: the wall time of the run that made it stays
+  reread.record("perm", "a", StageBasis{}, false, 0.0);  // skipped on a rerun: the wall time of the run that made it stays
   EXPECT_EQ(reread.stages()["perm"]["status"], "skipped");
   EXPECT_EQ(reread.stages()["perm"]["wall_s"], 1.5);
-  EXPECT_EQ(StageLedger(out).stages()["perm"]["jobs_run"], 4);
+  EXPECT_EQ(StageLedger(out, nlohmann::json::array()).stages()["perm"]["jobs_run"], 4);
   reread.invalidate("perm");  // a stage that starts again is not done until it records
-  EXPECT_FALSE(StageLedger(out).up_to_date("perm", "a"));
+  EXPECT_FALSE(StageLedger(out, nlohmann::json::array()).up_to_date("perm", "a"));
   fs::remove_all(out);
 }
 
 TEST(StageLedger, JobsAreReusedOnlyUnderTheirFingerprint) {
   const fs::path out = fresh_dir("jobs");
-  StageLedger ledger(out);
+  StageLedger ledger(out, nlohmann::json::array());
   EXPECT_FALSE(ledger.job("perm", "c00", "a"));
   ledger.store_job("perm", "c00", "a", {{"k", 1e-12}});
   ASSERT_TRUE(ledger.job("perm", "c00", "a"));

@@ -8,7 +8,11 @@
   voxelizer equals the seed fill, CGAL's areas and OpenFOAM's k are there (or the reason they are not);
 - an unchanged rerun skips every stage and rewrites no job file; a finished shear run of the same
   scene copied into a new OUT/shear/ is adopted (--only band runs on it);
-- a changed LBM setting reruns perm and everything after it (rev too), nothing before;
+- --dry-run says what would rerun and why and writes nothing; a changed LBM setting reruns perm
+  and everything that reads it (rev too), nothing before; a changed refine only the FEM's stages;
+- an upgraded morph (its code hash salted) reruns morph and its readers while the shear and the
+  LBM are reused, and the new morph's values reach cells.csv and kc.json (recomputed here);
+- a campaign directory of the layout before the stage graph is refused with one line;
 - a campaign killed by SIGKILL during perm and rerun gives the same results.json as an
   uninterrupted one (wall times aside);
 - bad input (an unknown stage, an unknown [campaign] key, a strain that is not a snapshot, --only
@@ -163,14 +167,87 @@ res = run("reproduce", scene, "-o", out)
 if res.returncode != 0 or set(stages(res).values()) != {"skipped"} or job_files(out) != before:
     failures.append(f"unchanged rerun: rc {res.returncode}, {stages(res) if res.returncode == 0 else res.stderr}")
 
+def ran(res):
+    return {name for name, status in stages(res).items() if status == "run"}
+
+
+ALL = {"shear", "band", "voxelize", "morph", "perm", "cells", "upscale", "kc", "rev", "block", "crosschecks", "calibrate", "results", "report"}
+
+# --dry-run on the finished campaign: every stage reused; with a changed setting, the stages that
+# read it and those after them, each saying which parameter changed; nothing written
+before = job_files(out)
+res = run("reproduce", scene, "-o", out, "--dry-run")
+plan = {s["stage"]: s for s in json.loads(res.stdout)["stages"]} if res.returncode == 0 else {}
+if res.returncode != 0 or {s["action"] for s in plan.values()} != {"reuse"} or set(plan) != ALL:
+    failures.append(f"dry run of a finished campaign: {res.stdout if res.returncode == 0 else res.stderr}")
+res = run("reproduce", scene, "-o", out, "--dry-run", "--set", "campaign.tau=0.8")
+plan = {s["stage"]: s for s in json.loads(res.stdout)["stages"]} if res.returncode == 0 else {}
+lbm_after = {"perm", "cells", "upscale", "kc", "rev", "block", "crosschecks", "calibrate", "results", "report"}
+if {n for n, s in plan.items() if s["action"] == "rerun"} != lbm_after or "parameter campaign.tau changed: 1 -> 0.8" not in plan.get("perm", {}).get("why", []) \
+        or "input perm changed" not in plan.get("cells", {}).get("why", []):
+    failures.append(f"dry run with tau 0.8: {plan}")
+if job_files(out) != before or json.load(open(os.path.join(out, "stages.json")))["stages"]["perm"]["fingerprint"] == plan.get("perm", {}).get("fingerprint"):
+    failures.append("the dry run wrote to OUT/")
+
 # a changed LBM setting: perm and later rerun, nothing before
 changed = os.path.join(work, "changed")
 shutil.copytree(out, changed)
 res = run("reproduce", scene, "-o", changed, "--set", "campaign.tolerance=2e-5")
-expected = {"shear": "skipped", "band": "skipped", "voxelize": "skipped", "morph": "skipped", "perm": "run", "upscale": "run", "kc": "run", "rev": "run", "block": "run", "crosschecks": "run",
-            "calibrate": "run", "results": "run", "report": "run"}
-if res.returncode != 0 or stages(res) != expected:
+if res.returncode != 0 or ran(res) != lbm_after or set(stages(res)) != ALL:
     failures.append(f"changed perm tolerance: {stages(res) if res.returncode == 0 else res.stderr}")
+# a changed upscaling setting: the FEM's stages and what reads them, nothing else
+res = run("reproduce", scene, "-o", changed, "--set", "campaign.tolerance=2e-5", "--set", "campaign.refine=4")
+if res.returncode != 0 or ran(res) != {"upscale", "block", "results", "report"}:
+    failures.append(f"changed refine: {stages(res) if res.returncode == 0 else res.stderr}")
+
+# an upgraded morph (SHEARPERM_CODE_SALT stands in for a new build of its code): morph and what
+# reads it rerun, the shear and the LBM are reused; the new morph's values reach cells.csv and
+# kc.json. The "new version's" results are planted under its fingerprint (porosity x 1.01) so
+# that the test can see them travel.
+upgraded = os.path.join(work, "upgraded")
+shutil.copytree(out, upgraded)
+salted = dict(env, SHEARPERM_CODE_SALT="stages/morph")
+res = subprocess.run([binary, "--quiet", "reproduce", scene, "-o", upgraded, "--dry-run"], capture_output=True, text=True, timeout=900, env=salted)
+plan = {s["stage"]: s for s in json.loads(res.stdout)["stages"]} if res.returncode == 0 else {}
+morph_after = {"morph", "cells", "kc", "crosschecks", "results", "report"}
+if {n for n, s in plan.items() if s["action"] == "rerun"} != morph_after or "code of stages/morph changed" not in plan.get("morph", {}).get("why", []):
+    failures.append(f"dry run of an upgraded morph: {plan or res.stderr}")
+new_fp = plan.get("morph", {}).get("fingerprint", "")
+jobs_dir = os.path.join(upgraded, "jobs", "morph")
+planted = {}
+for name in os.listdir(jobs_dir):
+    job = json.load(open(os.path.join(jobs_dir, name)))
+    job["fingerprint"], job["result"]["porosity"] = new_fp, job["result"]["porosity"] * 1.01
+    planted[name[:-len(".json")]] = job["result"]["porosity"]
+    json.dump(job, open(os.path.join(jobs_dir, name), "w"))
+res = subprocess.run([binary, "--quiet", "reproduce", scene, "-o", upgraded], capture_output=True, text=True, timeout=900, env=salted)
+if res.returncode != 0 or ran(res) != morph_after:
+    failures.append(f"upgraded morph: {stages(res) if res.returncode == 0 else res.stderr}")
+else:
+    ledger = json.load(open(os.path.join(upgraded, "stages.json")))["stages"]
+    if ledger["morph"]["jobs_reused"] != len(planted) or ledger["shear"]["status"] != "skipped" or ledger["perm"]["status"] != "skipped":
+        failures.append(f"upgraded morph: the ledger says {ledger['morph']}, shear {ledger['shear']['status']}, perm {ledger['perm']['status']}")
+    with open(os.path.join(upgraded, "cells.csv")) as f:
+        new_rows = list(csv.DictReader(f))
+    wrong = [r for r in new_rows if abs(float(r["porosity"]) / planted[f"c{int(r['cell']):02d}_s{r['strain']}"] - 1) > 1e-8]
+    if wrong:
+        failures.append(f"cells.csv does not hold the upgraded morph's porosity in {len(wrong)} rows")
+    kc = json.load(open(os.path.join(upgraded, "kc.json")))
+    for axis in ("y", "x"):
+        pts = [(float(r["porosity"]), float(r["k"])) for r in new_rows if r["axis"] == axis and float(r["k"]) > 0]
+        f = [p ** 3 / (1 - p) ** 2 for p, _ in pts]
+        k0 = sum(fi * k for fi, (_, k) in zip(f, pts)) / sum(fi * fi for fi in f)  # k0 = Σ f k / Σ f², the paper's Eq. 15 fitted
+        if abs(kc[axis]["k0"] / k0 - 1) > 1e-7:
+            failures.append(f"kc.json {axis}: k0 {kc[axis]['k0']} against {k0} from cells.csv")
+
+# a campaign directory of the layout before the stage graph is refused, naming what to do
+old = os.path.join(work, "old_layout")
+os.makedirs(old)
+json.dump({"stages": {"shear": {"fingerprint": "ba93d6146c3dd05f", "done": True}}}, open(os.path.join(old, "stages.json"), "w"))
+expect_old = run("reproduce", scene, "-o", old)
+failures.extend(one_line_failure("older campaign layout", expect_old, "stages.json"))
+if expect_old.returncode != 2:
+    failures.append(f"older campaign layout: exit {expect_old.returncode}")
 
 # a finished shear run of the same scene placed in OUT/shear/ is adopted, not rerun
 adopted = os.path.join(work, "adopted")
