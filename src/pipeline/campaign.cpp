@@ -88,10 +88,12 @@ struct Runner {
       c.progress.end_stage(name, false);
       return;
     }
-    c.ledger.invalidate(name);
+    const bool resumable = c.ledger.recorded(name) && c.ledger.stages()[name].value("fingerprint", "") == fp;  // this very stage was stopped
+    c.ledger.begin(name, fp, basis);
     std::error_code ec;
     if (forced) fs::remove_all(c.request.out / "jobs" / name, ec);  // --from / --only: recompute, not reuse
     const auto start = Clock::now();
+    c.stopped_before = resumable;
     const JobCounts n = s.body(c);
     c.ledger.record(name, fp, basis, true, seconds_since(start), n.run, n.reused, d.why);
     report[name] = "run";

@@ -54,6 +54,11 @@ void StageLedger::invalidate(const std::string& stage) {
   write();
 }
 
+void StageLedger::begin(const std::string& stage, const std::string& fingerprint, const StageBasis& basis) {
+  stages_[stage] = {{"fingerprint", fingerprint}, {"done", false}, {"status", "started"}, {"basis", basis.to_json()}};
+  write();
+}
+
 void StageLedger::write() const {
   fs::create_directories(out_);
   write_file_atomic(out_ / "stages.json", [&](std::ostream& os) { os << nlohmann::json{{"layout", kLayout}, {"graph", graph_}, {"stages", stages_}}.dump(1) << "\n"; });

@@ -42,6 +42,9 @@ public:
   bool recorded(const std::string& stage) const { return stages_.contains(stage); }
   /// Forgets a stage (before it reruns), so that a kill mid-stage never leaves it marked done.
   void invalidate(const std::string& stage);
+  /// Records that `stage` starts under `fingerprint`, not done: a kill leaves it marked so, and the
+  /// rerun knows it was this very stage's work that stopped (the shear continues its checkpoint).
+  void begin(const std::string& stage, const std::string& fingerprint, const StageBasis& basis);
 
   /// The cached result of `key` in `stage` when it was computed under `fingerprint`.
   std::optional<nlohmann::json> job(const std::string& stage, const std::string& key, const std::string& fingerprint) const;

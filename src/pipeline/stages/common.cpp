@@ -38,14 +38,14 @@ const std::vector<Cell>& Context::cells() const {
   if (cells_loaded_) return cells_;
   cells_.clear();
   const fs::path path = request.out / "cells.json";
-  if (fs::exists(path))
-    for (const auto& e : read_json(path).at("cells")) {
-      Cell cell;
-      cell.id = e.at("id"), cell.zone = e.at("zone"), cell.size = e.at("size");
-      for (int a = 0; a < 3; ++a) cell.centre[a] = e.at("centre")[a];
-      cell.block_i = e.at("block")[0], cell.block_j = e.at("block")[1];
-      cells_.push_back(cell);
-    }
+  const nlohmann::json file = fs::exists(path) ? read_json(path) : nlohmann::json{{"cells", nlohmann::json::array()}};  // alive over the loop
+  for (const auto& e : file.at("cells")) {
+    Cell cell;
+    cell.id = e.at("id"), cell.zone = e.at("zone"), cell.size = e.at("size");
+    for (int a = 0; a < 3; ++a) cell.centre[a] = e.at("centre")[a];
+    cell.block_i = e.at("block")[0], cell.block_j = e.at("block")[1];
+    cells_.push_back(cell);
+  }
   cells_loaded_ = true;
   return cells_;
 }
@@ -117,6 +117,7 @@ std::vector<double> cell_permeabilities(const Context& c, double strain, int axi
 
 upscale::DarcyResult band_block_fem(const Context& c, double strain, int axis) {
   const std::vector<Cell>& cells = c.cells();
+  if (cells.empty()) throw InputError((c.request.out / "cells.json").string(), 0, "no unit cells", "run `shearperm reproduce --from band`");
   upscale::CellField field = upscale::uniform_field({3, 3, 1}, Eigen::Vector3d::Constant(cells.front().size), Eigen::Matrix3d::Zero());
   const std::vector<double> k = cell_permeabilities(c, strain, axis);
   for (std::size_t i = 0; i < cells.size(); ++i)

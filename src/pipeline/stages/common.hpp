@@ -55,6 +55,7 @@ struct Context {
   struct WorkModel {
     double voxelize = 0, morph = 0, lbm_cell = 0, block = 0;
   } work;  // the progress plan's estimate of one job of each kind (plan_progress)
+  bool stopped_before = false;  // the running stage was started under this fingerprint and stopped (a kill)
 
   /// OUT/cells.json's unit cells (the band stage's output), read once it exists.
   const std::vector<Cell>& cells() const;

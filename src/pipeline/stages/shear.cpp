@@ -27,9 +27,8 @@ bool is_this_run(const Context& c, const StageBasis& basis) {
 Stage shear_stage() {
   StageDecl d{"shear", {}, {"scene"}, {"core", "dem", "micro", "shear", "particles_io", "stages/shear"}, {"shear/summary.json", "shear/band.json"}};
   return {d, [](Context& c) {
-            const std::string& fp = c.fingerprint.at("shear");
             // a checkpoint of this very run is continued; one of another scene or code is not
-            const bool same_run = c.ledger.recorded("shear") && c.ledger.stages()["shear"].value("fingerprint", "") == fp;
+            const bool same_run = c.stopped_before;
             std::error_code ec;
             if (!same_run) fs::remove(c.run / "checkpoint.bin", ec);
             c.request.run_shear(c.run, same_run && fs::exists(c.run / "checkpoint.bin"));
