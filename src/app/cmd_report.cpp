@@ -5,10 +5,13 @@
 // SHEARPERM_REPORT_SCRIPT.
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <iostream>
 #include <fstream>
 #include <iterator>
+#include <string>
+#include <vector>
 
 #include "common.hpp"
 #include "core/error.hpp"
@@ -26,9 +29,22 @@ fs::path report_script() {
 
 }  // namespace
 
+/// Every .py file of the report generator (report/generate.py and its package report/shearperm_report/),
+/// in sorted order of their paths relative to report/, each as its name, size and content: a changed
+/// figure module remakes the report.
 std::string report_generator_fingerprint() {
-  std::ifstream in(report_script(), std::ios::binary);
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const fs::path script = report_script(), root = script.parent_path();
+  std::vector<std::string> files{script.filename().generic_string()};
+  std::error_code ec;
+  for (fs::recursive_directory_iterator it(root / "shearperm_report", ec), end; !ec && it != end; it.increment(ec))
+    if (it->is_regular_file(ec) && it->path().extension() == ".py") files.push_back(it->path().lexically_relative(root).generic_string());
+  std::sort(files.begin(), files.end());
+  std::string text;
+  for (const std::string& rel : files) {
+    std::ifstream in(root / rel, std::ios::binary);
+    const std::string content((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    text += rel + "\n" + std::to_string(content.size()) + "\n" + content + "\n";
+  }
   return std::to_string(fnv1a(text.data(), text.size()));
 }
 

@@ -72,9 +72,10 @@ def draw(c):
                 continue
             (x0, y0), (x1, y1) = centre[i], centre[name]
             span = x1 - x0
+            near = span <= 1  # a stage of the next column: dark and straight; a longer reach: light and bowed
             a.annotate("", xy=(x1 - w / 2, y1), xytext=(x0 + w / 2, y0),
-                       arrowprops=dict(arrowstyle="-|>", color="0.35", lw=0.9, shrinkA=1, shrinkB=1,
-                                       connectionstyle=f"arc3,rad={0.0 if span <= 1 else -0.12}"))
+                       arrowprops=dict(arrowstyle="-|>", color="0.3" if near else "0.65", lw=0.9 if near else 0.7,
+                                       shrinkA=1, shrinkB=1, connectionstyle=f"arc3,rad={0.0 if near else -0.2}"))
     why = []
     for name, _ in nodes:
         status, e = status_of(c, name)
@@ -97,5 +98,5 @@ def draw(c):
     reasons = f" Why each stage ran (stages.json): {'; '.join(why)}." if why else ""
     return fig, ("The campaign's stages as stages.json's graph: an arrow from each stage a stage reads, left to right "
                  "in the order they can run; colour: the status of the last invocation (run, skipped: up to date, not "
-                 f"done, or not recorded in the stages table), with its wall time.{reasons}"
+                 f"done, or not recorded in the stages table), with its wall time; light bowed arrows reach past the next column.{reasons}"
                  f" {len(nodes)} stages, {sum(len(i) for _, i in nodes)} dependencies. Layout {fmt(c.stages.get('layout'))}.")
