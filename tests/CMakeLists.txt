@@ -65,6 +65,10 @@ shearperm_script_test(cli.reproduce pipeline/test_reproduce_cli.py unit 900)
 # the report of a tiny campaign in headless Chromium (skipped without it)
 shearperm_script_test(report.browser report/test_report_browser.py unit 600)
 set_tests_properties(report.browser PROPERTIES SKIP_RETURN_CODE 77)
+# each figure module of report/shearperm_report on the same fixture: draws, plots its inputs' data, notes a NaN
+# with file and stage, refuses a renamed column (exit 2, one line); skipped without python3-matplotlib
+shearperm_script_test(report.figures report/test_report_figures.py unit 300)
+set_tests_properties(report.figures PROPERTIES SKIP_RETURN_CODE 77)
 # OpenFOAM Darcy flow (simpleFoam + DarcyForchheimer per unit cell) against `shearperm upscale` (Q1 FEM)
 shearperm_script_test(crosscheck.openfoam_darcy upscale/crosscheck_openfoam_darcy.py crosscheck 120)
 set_tests_properties(crosscheck.openfoam_darcy PROPERTIES SKIP_RETURN_CODE 77)

@@ -3,14 +3,19 @@
 Input: tests/report/tiny_campaign/, the OUT/ files of `shearperm reproduce tests/pipeline/tiny.toml`
 (two strains, 0.2 mm voxels; images, jobs and snapshots left out): a fixed regression input, not a
 reference. Checks:
-- `shearperm report` makes index.html and every figure it links;
-- every number in the headline table is finite (or the dash of a value the paper does not give);
-- in Chromium, every <img> has loaded (naturalWidth > 0) and the console shows no error;
+- `shearperm report` makes index.html and every figure it links; every figure of the report package
+  (report/shearperm_report/figures, ALL) is linked, and no "not run" note is on the page;
+- the headline table has a row per results.json headline entry, its "this run" and "paper" cells equal
+  to the entry's value and paper (4 significant digits), and its verdict the entry's within;
+- every number in the tables is finite (or the dash of a value the paper does not give);
+- in Chromium, every <img> has loaded (naturalWidth > 0) and the console shows no message of any level
+  (Chromium logs console.log/warn/error as INFO:CONSOLE lines);
 - a screenshot of the page is written (report_screenshot.png in the working folder) for the reader
   of the test log.
 Exit 77 (ctest: skipped) when Chromium is not installed (scripts/install-deps.sh installs it).
 Run by ctest with the shearperm binary as argument."""
 import html
+import html.parser
 import json
 import os
 import re
@@ -21,6 +26,12 @@ import tempfile
 
 binary = sys.argv[1]
 here = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.join(here, "..", "..", "report"))
+try:
+    from shearperm_report import figures  # the package's figure list (needs Debian's python3-matplotlib)
+except ImportError as e:
+    print(f"the report package does not import ({e}): python3-matplotlib / python3-numpy missing, test skipped")
+    sys.exit(77)
 chromium = shutil.which("chromium") or "/usr/bin/chromium"
 failures = []
 
@@ -35,15 +46,69 @@ index = json.loads(res.stdout)["report"]
 page = open(index).read()
 images = re.findall(r'<img[^>]+src="([^"]+)"', page)
 missing = [i for i in images if not os.path.exists(os.path.join(os.path.dirname(index), i))]
-if len(images) < 8 or missing:
-    failures.append(f"{len(images)} figures linked, missing {missing}")
+expected = [m.FILE for m in figures.ALL]
+if sorted(images) != sorted(expected) or missing:
+    failures.append(f"{len(images)} figures linked of the package's {len(expected)}: absent {sorted(set(expected) - set(images))}, "
+                    f"files missing {missing}")
+not_run = re.findall(r'<p class="notrun">(.*?)</p>', page, re.S)
+if not_run or "not run" in html.unescape(re.sub(r"<[^>]+>", " ", page)):
+    failures.append(f"'not run' on the complete fixture: {not_run or 'in the text'}")
 
-# the headline table: rows of the results.json names, each value a finite number or a dash
+
+class Tables(html.parser.HTMLParser):
+    """Every <table> of the page as rows of cell texts (th and td)."""
+
+    def __init__(self):
+        super().__init__()
+        self.tables, self.cell = [], None
+
+    def handle_starttag(self, tag, attrs):
+        if tag == "table":
+            self.tables.append([])
+        elif tag == "tr" and self.tables:
+            self.tables[-1].append([])
+        elif tag in ("td", "th"):
+            self.cell = ""
+
+    def handle_endtag(self, tag):
+        if tag in ("td", "th") and self.cell is not None:
+            self.tables[-1][-1].append(self.cell.strip())
+            self.cell = None
+
+    def handle_data(self, data):
+        if self.cell is not None:
+            self.cell += data
+
+
+def close(text, value):
+    """A table cell against a results.json number: '–' for null, else within the 4 digits shown."""
+    if value is None:
+        return text == "–"
+    try:
+        return abs(float(text) - value) <= 5e-4 * abs(value) + 1e-300
+    except ValueError:
+        return False
+
+
+parser = Tables()
+parser.feed(page)
+headline = next((t for t in parser.tables if t and t[0][:4] == ["quantity", "what", "this run", "paper"]), None)
 results = json.load(open(os.path.join(out, "results.json")))
-for h in results["headline"]:
-    if h["value"] is not None and h["name"] not in html.unescape(page) and h.get("what", h["name"]) not in html.unescape(page):
-        failures.append(f"headline {h['name']} is not in the page")
-for cell in re.findall(r"<td[^>]*>([^<]*)</td>", page):
+if headline is None:
+    failures.append("no headline table in the page")
+else:
+    rows = {r[0]: r for r in headline[1:]}
+    for h in results["headline"]:
+        r = rows.get(h["name"])
+        verdict = {True: "within", False: "outside", None: "–"}[h.get("within")]
+        if r is None:
+            failures.append(f"headline {h['name']} is not in the table")
+        elif not close(r[2], h.get("value")) or not close(r[3], h.get("paper")) or r[5] != verdict:
+            failures.append(f"headline {h['name']}: the table reads this run {r[2]}, paper {r[3]}, {r[5]}; results.json "
+                            f"{h.get('value')}, {h.get('paper')}, {verdict}")
+    if len(rows) != len(results["headline"]):
+        failures.append(f"the headline table has {len(rows)} rows for {len(results['headline'])} entries")
+for cell in (c for t in parser.tables for r in t for c in r):
     if re.fullmatch(r"\s*(nan|inf|-inf|NaN|Infinity)\s*", cell):
         failures.append(f"a table cell reads {cell!r}")
 
@@ -64,7 +129,7 @@ document.getElementById('r').onload = function () {
 };
 </script></body></html>""")
 flags = ["--headless", "--no-sandbox", "--disable-gpu", "--allow-file-access-from-files", "--virtual-time-budget=20000"]
-dom = subprocess.run([chromium, *flags, "--dump-dom", "file://" + wrapper], capture_output=True, text=True, timeout=180)
+dom = subprocess.run([chromium, *flags, "--enable-logging=stderr", "--v=0", "--dump-dom", "file://" + wrapper], capture_output=True, text=True, timeout=180)
 found = re.search(r"RESULT (\{.*?\})", dom.stdout)
 if not found:
     failures.append(f"the browser gave no result (exit {dom.returncode}): {dom.stderr[-500:]}")
@@ -77,10 +142,12 @@ else:
 screenshot = os.path.join(os.getcwd(), "report_screenshot.png")
 shot = subprocess.run([chromium, *flags, "--enable-logging=stderr", "--v=0", "--window-size=1280,4000", f"--screenshot={screenshot}", "file://" + index],
                       capture_output=True, text=True, timeout=180)
-console = [line for line in shot.stderr.splitlines() if "CONSOLE" in line]
-errors = [line for line in console if ":ERROR:" in line or "Uncaught" in line or "Failed to load" in line]
-if errors:
-    failures.append("console errors: " + " | ".join(errors[:5]))
+# every console message of the page, whatever its level: Chromium logs them as "INFO:CONSOLE(line)" (or
+# ":CONSOLE" with another level) lines, uncaught errors and failed loads too
+console = [line for line in shot.stderr.splitlines() + dom.stderr.splitlines()
+           if re.search(r":CONSOLE[(:]|Uncaught|Failed to load", line) and "browser_check.html" not in line]
+if console:
+    failures.append(f"{len(console)} console message(s): " + " | ".join(console[:5]))
 if not os.path.exists(screenshot) or os.path.getsize(screenshot) < 10000:
     failures.append(f"no screenshot (exit {shot.returncode})")
 else:
@@ -90,4 +157,4 @@ shutil.rmtree(work, ignore_errors=True)
 if failures:
     print("\n".join(failures))
     sys.exit(1)
-print(f"report in the browser: {len(images)} figures loaded, no console error")
+print(f"report in the browser: {len(images)} figures loaded, headline table as results.json, no console message")
