@@ -426,7 +426,10 @@ for m in figures.ALL:
 def run_main(out):
     err = io.StringIO()
     with contextlib.redirect_stderr(err), contextlib.redirect_stdout(io.StringIO()):
-        rc = cli.main([str(out), "--quiet"])
+        try:
+            rc = cli.main([str(out), "--quiet"])
+        except Exception as e:  # a crash, not a refusal
+            return f"a crash ({type(e).__name__}: {e})", err.getvalue()
     return rc, err.getvalue()
 
 
@@ -443,6 +446,11 @@ for rel, columns in loading.COLUMNS.items():
         rc, err = run_main(renamed)
         if rc != 2 or err.count("\n") != 1 or rel not in err or column not in err or (renamed / "report").exists():
             fail(f"{rel} without column {column}: exit {rc}, stderr {err!r}")
+            if sum(1 for f in failures if " without column " in f) >= 3:  # broken for all: each builds a whole report
+                break
+    else:
+        continue
+    break
 print(f"renamed columns: {sum(len(c) for c in loading.COLUMNS.values())} refused with exit 2 and one line")
 
 for column in ("euler_26", "surface_to_pore_volume"):
