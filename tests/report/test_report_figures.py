@@ -18,7 +18,6 @@ import csv
 import io
 import json
 import math
-import os
 import re
 import shutil
 import subprocess
