@@ -4,7 +4,7 @@
   every headline number; cells.json places the nine band-block cells on a 3 x 3 grid of pitch
   one cell size (Table 1) and three host cells outside it; cells.csv has a row per cell, strain and axis;
   rev.csv a curve of 8 cubes per REV cell and strain, ending at 1; block.csv the direct LBM solve of
-  the band block per strain and axis, within 20% of its FEM upscaling; crosschecks.json: OpenVDB's
+  the band block per strain and axis, within 5% of its FEM upscaling; crosschecks.json: OpenVDB's
   voxelizer equals the seed fill, CGAL's areas and OpenFOAM's k are there (or the reason they are not);
 - an unchanged rerun skips every stage and rewrites no job file; a finished shear run of the same
   scene copied into a new OUT/shear/ is adopted (--only band runs on it);
@@ -37,7 +37,7 @@ scene = os.path.join(os.path.dirname(os.path.abspath(__file__)), "tiny.toml")
 work = tempfile.mkdtemp(prefix="shearperm-reproduce-")
 env = dict(os.environ, OMP_NUM_THREADS="1")
 failures = []
-BLOCK_BOUND = 0.25  # |FEM / direct block solve - 1|
+BLOCK_BOUND = 0.05  # |FEM / direct block solve - 1|: 0.7-1.7% measured on this scene (4 strain-axis pairs), held at ~3x
 
 
 def run(*args, **kw):
@@ -144,8 +144,7 @@ if len(rev) != 2 * 2 * 8 or not all(abs(float(r["normalized_dissipation"]) - 1) 
 
 with open(os.path.join(out, "block.csv")) as f:
     block_rows = list(csv.DictReader(f))
-# the direct solve of the band block, per strain and axis, beside its FEM upscaling (within 20%)
-print("block fem/block:", [r["fem_over_block"] for r in block_rows])
+# the direct solve of the band block, per strain and axis, beside its FEM upscaling (BLOCK_BOUND)
 if len(block_rows) != 4 or not all(r["converged"] == "1" and abs(float(r["fem_over_block"]) - 1) < BLOCK_BOUND for r in block_rows):
     failures.append(f"block.csv: {block_rows}")
 
@@ -181,6 +180,25 @@ xc = json.load(open(os.path.join(out, "crosschecks.json")))
 for code in ("openvdb", "cgal", "openfoam"):
     if code not in xc:
         failures.append(f"crosschecks.json has no {code} entry")
+# a code that is there must have been run: OpenVDB and CGAL when this build has them (asked of the
+# binary itself), OpenFOAM when Debian's is installed; one that is not is reported as skipped here
+probe = os.path.join(work, "probe.csv")
+open(probe, "w").write("x,y,z,r\n0.5e-3,0.5e-3,0.5e-3,0.3e-3\n")
+def cgal_in_build():
+    res = run("surface-reference", probe, "--box", "0,0,0,1e-3,1e-3,1e-3")
+    return res.returncode == 0 and "surface_area" in (json.loads(res.stdout).get("cgal") or {})
+
+
+has = {"openvdb": run("voxelize", probe, "--box", "0,0,0,1e-3,1e-3,1e-3", "--voxel", "0.1e-3", "--method", "openvdb", "-o", os.path.join(work, "probe.mhd")).returncode == 0,
+       "cgal": cgal_in_build(),
+       "openfoam": os.path.exists("/usr/share/openfoam/etc/bashrc") or bool(shutil.which("simpleFoam"))}
+for code, present in has.items():
+    entry = xc.get(code)
+    ran_it = isinstance(entry, list) or (isinstance(entry, dict) and "cells" in entry)
+    if present and not ran_it:
+        failures.append(f"crosschecks.json: {code} is available but was not run: {entry}")
+    elif not present:
+        print(f"crosscheck {code}: SKIPPED here, {entry.get('skipped') if isinstance(entry, dict) else entry}")
 if isinstance(xc.get("openvdb"), list) and any(r["voxels_differing"] != 0 for r in xc["openvdb"]):
     failures.append(f"OpenVDB voxelizer differs: {xc['openvdb']}")
 if isinstance(xc.get("cgal"), list) and not all(0.5 < r["crofton_over_cgal"] < 1.1 for r in xc["cgal"]):
@@ -327,6 +345,10 @@ else:
         failures.append(f"rerun after the kill: {stages(res)}")
     if headline(killed) != values:
         failures.append(f"results after the kill differ: {headline(killed)} vs {values}")
+    perm_record = json.load(open(os.path.join(killed, "stages.json")))["stages"]["perm"]
+    if perm_record["jobs_reused"] != done_before or perm_record["jobs_run"] != 48 - done_before:
+        failures.append(f"rerun after the kill: {perm_record['jobs_run']} perm jobs run and {perm_record['jobs_reused']} reused, "
+                        f"not {48 - done_before} and the {done_before} the killed run finished")
 
 
 # bad input
