@@ -8,6 +8,13 @@ add_library(shearperm_dem
   scene.cpp
   simple_shear.cpp
   shear_scene.cpp
+  particles.cpp
+  spatial_sort.cpp
+  neighbour_list.cpp
+  thread_split.cpp
+  force_loop.cpp
+  leap_frog.cpp
+  deforming_cell.cpp
   world.cpp
   world_io.cpp)
 target_include_directories(shearperm_dem PUBLIC ${PROJECT_SOURCE_DIR}/src)

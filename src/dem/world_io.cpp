@@ -81,12 +81,13 @@ void World::save(std::ostream& os) const {
   for (const RigidBody& b : bodies_) o.list(b.members), o.vec(b.velocity), o.pod(b.driven), o.vec(b.external_force), o.vec(b.contact_force), o.pod(b.mass);
   o.pod(time_), o.pod(steps_), o.pod(dt_);
   o.list(original_);
-  o.vec(box_.lo), o.vec(box_.hi), o.vec(box_rate_);
-  o.list(pairs_), o.list(pair_state_), o.list(plane_state_), o.list(pair_tr_), o.list(plane_tr_);
-  o.list(pair_history_), o.list(plane_history_);
-  o.list(built_at_);
-  o.pod(static_cast<std::uint64_t>(finished_.size()));
-  for (const auto& [key, r] : finished_) o.pod(r);
+  o.vec(box_.lo), o.vec(box_.hi), o.vec(cell_.rate());
+  const NeighbourList& list = neighbours_;
+  o.list(list.pairs), o.list(list.state), o.list(forces_.plane_state), o.list(list.tr), o.list(forces_.plane_tr);
+  o.list(list.history), o.list(forces_.plane_history);
+  o.list(list.built_at);
+  o.pod(static_cast<std::uint64_t>(list.finished.size()));
+  for (const auto& [key, r] : list.finished) o.pod(r);
   o.pod(energy_);
   if (!os) throw std::runtime_error("cannot write the checkpoint");
 }
@@ -110,23 +111,27 @@ void World::load(std::istream& is) {
   in.pod(time_), in.pod(steps_), in.pod(dt_);
   in.list(original_);
   inverse_.clear();
-  in.vec(box_.lo), in.vec(box_.hi), in.vec(box_rate_);
-  const std::size_t planes = plane_state_.size();
-  in.list(pairs_), in.list(pair_state_), in.list(plane_state_), in.list(pair_tr_), in.list(plane_tr_);
-  in.list(pair_history_), in.list(plane_history_);
-  if (plane_state_.size() != planes) throw std::runtime_error("the checkpoint has another number of planes");
+  Vec3 rate = Vec3::Zero();
+  in.vec(box_.lo), in.vec(box_.hi), in.vec(rate);
+  cell_.restore_rate(rate);
+  NeighbourList& list = neighbours_;
+  const std::size_t planes = forces_.plane_state.size();
+  in.list(list.pairs), in.list(list.state), in.list(forces_.plane_state), in.list(list.tr), in.list(forces_.plane_tr);
+  in.list(list.history), in.list(forces_.plane_history);
+  if (forces_.plane_state.size() != planes) throw std::runtime_error("the checkpoint has another number of planes");
   std::uint64_t count = 0;
-  in.list(built_at_);
+  in.list(list.built_at);
   in.pod(count);
-  finished_.clear();
+  list.finished.clear();
   for (std::uint64_t k = 0; k < count; ++k) {
     ContactRecord r;
     in.pod(r);
-    finished_[{r.i, r.j}] = r;
+    list.finished[{r.i, r.j}] = r;
   }
   in.pod(energy_);
   check_loaded_indices();
-  affine_virial_ = affine_virial();  // what the force evaluation that made the saved forces summed
+  // what the force evaluation that made the saved forces summed
+  forces_.recompute_affine_virial(p_, neighbours_, split_, box_, parallel());
 }
 
 void World::check_loaded_indices() const {
@@ -136,7 +141,7 @@ void World::check_loaded_indices() const {
   const auto corrupt = [](const char* what) { throw std::runtime_error(std::string("checkpoint corrupt (") + what + ")"); };
   const auto same_size = [n](const auto&... v) { return ((v.size() == n) && ...); };
   if (!same_size(p_.position, p_.velocity, p_.angular_velocity, p_.force, p_.torque, p_.rotation, p_.radius, p_.mass, p_.inertia,
-                 p_.material, p_.motion, p_.driven_velocity, p_.driven_angular_velocity, p_.body, original_, built_at_))
+                 p_.material, p_.motion, p_.driven_velocity, p_.driven_angular_velocity, p_.body, original_, neighbours_.built_at))
     corrupt("a particle array of another length");
   for (std::size_t i = 0; i < n; ++i) {
     if (p_.material[i] < 0 || static_cast<std::size_t>(p_.material[i]) >= materials_.size()) corrupt("a material index out of range");
@@ -147,17 +152,19 @@ void World::check_loaded_indices() const {
   for (const RigidBody& b : bodies_)
     for (int m : b.members)
       if (m < 0 || static_cast<std::size_t>(m) >= n) corrupt("a rigid body member out of range");
-  for (const PairIndex& pr : pairs_) {
+  const NeighbourList& list = neighbours_;
+  for (const PairIndex& pr : list.pairs) {
     if (pr.i < 0 || pr.j < 0 || static_cast<std::size_t>(pr.i) >= n || static_cast<std::size_t>(pr.j) >= n) corrupt("a pair index out of range");
-    if (same_body(static_cast<std::size_t>(pr.i), static_cast<std::size_t>(pr.j)))
+    if (same_body(p_, static_cast<std::size_t>(pr.i), static_cast<std::size_t>(pr.j)))
       corrupt("a pair of one rigid body is listed: a checkpoint of another build; run again without --resume");
   }
-  for (std::size_t k = 1; k < pairs_.size(); ++k)
-    if (!(pairs_[k - 1] < pairs_[k])) corrupt("the pair list is not sorted");
-  if (pair_state_.size() != pairs_.size() || (use_tr() && pair_tr_.size() != pairs_.size()) ||
-      (s_.record_contacts && pair_history_.size() != pairs_.size()))
+  for (std::size_t k = 1; k < list.pairs.size(); ++k)
+    if (!(list.pairs[k - 1] < list.pairs[k])) corrupt("the pair list is not sorted");
+  if (list.state.size() != list.pairs.size() || (use_tr() && list.tr.size() != list.pairs.size()) ||
+      (s_.record_contacts && list.history.size() != list.pairs.size()))
     corrupt("pair lists of different lengths");
-  if ((use_tr() && plane_tr_.size() != plane_state_.size()) || (s_.record_contacts && plane_history_.size() != plane_state_.size()))
+  const std::size_t plane_contacts = forces_.plane_state.size();
+  if ((use_tr() && forces_.plane_tr.size() != plane_contacts) || (s_.record_contacts && forces_.plane_history.size() != plane_contacts))
     corrupt("plane lists of different lengths");
 }
 
