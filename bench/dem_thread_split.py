@@ -4,9 +4,9 @@
 usage: /usr/bin/python3 bench/dem_thread_split.py RUN [STRAIN ...]
 
 World sorts the grains into cells of 2 r_max + 0.2 r_min, slowest axis first (sort_axes in
-src/dem/world.cpp), and gives each of two threads the pairs of a contiguous range of first
+src/dem/spatial_sort.cpp), and gives each of two threads the pairs of a contiguous range of first
 particles, split at equal shares of the pairs within a widened reach (r_i + r_j + 2 r_max;
-plan_thread_split). This script redoes both on RUN/snapshots/strain_0.000.csv for the sort with z
+ThreadSplit::plan in src/dem/thread_split.cpp). This script redoes both on RUN/snapshots/strain_0.000.csv for the sort with z
 slowest (the order before commit 623dd3d) and with y slowest (the shear's order since), and counts
 each thread's share of the grains, of the pairs the list holds (the default skin) and of the
 touching pairs in RUN/snapshots/contacts_STRAIN.csv (default: 0.000 and the last snapshot). The
