@@ -1,6 +1,6 @@
 #pragma once
-// The periodic cell's prescribed deformation (LAMMPS's fix deform with remap x; the paper's
-// compaction strains the cell): a strain rate per periodic axis, by which each step scales the
+// The periodic cell's prescribed deformation (LAMMPS's fix deform with remap x; the compaction of
+// packing.cpp strains the cell): a strain rate per periodic axis, by which each step scales the
 // cell and every position about box.lo by 1 + rate·dt (an affine map, diagonal velocity gradient;
 // the grains' velocities stay the fluctuations about it), and the work that map does on the
 // contacts. set_rate throws std::invalid_argument for a rate along a non-periodic axis.
