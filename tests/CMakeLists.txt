@@ -21,7 +21,7 @@ shearperm_gtest(test_voxel LIBS shearperm_voxel
 target_compile_definitions(test_voxel PRIVATE SHEARPERM_TEST_TMP="${CMAKE_BINARY_DIR}/test-tmp")
 
 add_executable(test_lbm lbm/test_channel_flows.cpp lbm/test_checkpoint.cpp lbm/test_permeability.cpp lbm/test_boundary_comparison.cpp
-  lbm/test_sphere_array.cpp lbm/test_mode_extrapolation.cpp)
+  lbm/test_sphere_array.cpp lbm/test_mode_extrapolation.cpp lbm/test_reference_kernel.cpp)
 target_link_libraries(test_lbm PRIVATE shearperm_lbm shearperm_voxel GTest::gtest_main)
 gtest_discover_tests(test_lbm TEST_FILTER -*Slow* PROPERTIES LABELS unit ENVIRONMENT ${SHEARPERM_TEST_OMP} DISCOVERY_TIMEOUT 60)
 gtest_discover_tests(test_lbm TEST_FILTER *Slow* TEST_SUFFIX .slow PROPERTIES LABELS slow TIMEOUT 3600 ENVIRONMENT ${SHEARPERM_TEST_OMP} DISCOVERY_TIMEOUT 60)

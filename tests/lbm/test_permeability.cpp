@@ -2,6 +2,13 @@
 // the dissipation estimate (Eq. 14) and the validity checks that stop bad runs.
 #include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <random>
+#include <string>
+#include <unistd.h>
 #include <stdexcept>
 
 #include <gtest/gtest.h>
@@ -200,27 +207,58 @@ TEST(Precision, FloatStorageAgreesWithDouble) {
   }
 }
 
-// The README's "bit-identical with 1 and 2 threads": the collision and streaming are per node and the
-// sums that make k run in node order, so the thread count cannot change a bit of k.
+// The README's "bit-identical with 1 and 2 threads": the collision and streaming are per node, the
+// jump along the slowest mode (lbm/mode_extrapolation.hpp) is per node too, and the sums that make k
+// run in node order, so the thread count cannot change a bit. A random 48 x 10 x 10 pore space
+// (3,337 fluid nodes, 27 blocks of the update), pressure-driven along x, checks every 20 steps: two
+// jumps inside the compared 800-step run at both thread counts (measured; the first between steps
+// 300 and 320, so about 480 steps follow it). Compared bit for bit: k, the dissipation estimate, every
+// node's density, velocity and dissipation, and every population (the lattice as the checkpoint after
+// the last step stores it, with the jump's history). The earlier 400-step run on four grains made no
+// jump (none there even by step 2,850), so a thread dependence of the jump went unseen.
 TEST(Permeability, BitIdenticalAtOneAndTwoThreads) {
   PermeabilityRequest r;
-  r.n = {24, 24, 24};
+  r.n = {48, 10, 10};
   r.dx = 1e-5;
-  r.solid.assign(24 * 24 * 24, 0);
-  const double centres[4][3] = {{6, 6, 6}, {18, 10, 14}, {9, 19, 17}, {15, 16, 5}};  // four grains of radius 6 voxels
-  for (std::int64_t k = 0; k < 24; ++k)
-    for (std::int64_t j = 0; j < 24; ++j)
-      for (std::int64_t i = 0; i < 24; ++i)
-        for (const auto& c : centres)
-          if (std::pow(i + 0.5 - c[0], 2) + std::pow(j + 0.5 - c[1], 2) + std::pow(k + 0.5 - c[2], 2) < 36) r.solid[at(r.n, i, j, k)] = 255;
-  r.max_steps = 400;  // enough steps for any difference in the order of the sums to show
+  std::mt19937 rng(11);
+  std::bernoulli_distribution solid(0.3);
+  r.solid.resize(48 * 10 * 10);
+  for (auto& v : r.solid) v = solid(rng) ? 255 : 0;
+  r.boundary = Boundary::pressure;
+  r.check_every = 20;
+  r.tolerance = 1e-14;  // not reached: both runs go to max_steps
+  r.max_steps = 800;
+  r.checkpoint_interval_s = 0;  // a checkpoint at every check: the last one holds the final lattice
+  const auto path = std::filesystem::temp_directory_path() / ("shearperm_threads_ck_" + std::to_string(::getpid()));
+  auto run = [&](int threads, std::string& lattice) {
+    omp_set_num_threads(threads);
+    EXPECT_EQ(omp_get_max_threads(), threads);
+    std::filesystem::remove(path);
+    PermeabilityRequest each = r;
+    each.checkpoint = path.string();
+    const PermeabilityResult res = compute_permeability(each);
+    std::ifstream in(path, std::ios::binary);
+    lattice.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    std::filesystem::remove(path);
+    return res;
+  };
   const int threads = omp_get_max_threads();
-  omp_set_num_threads(1);
-  const PermeabilityResult one = compute_permeability(r);
-  omp_set_num_threads(2);
-  const PermeabilityResult two = compute_permeability(r);
+  std::string lattice_one, lattice_two;
+  const PermeabilityResult one = run(1, lattice_one);
+  const PermeabilityResult two = run(2, lattice_two);
   omp_set_num_threads(threads);
+  std::printf("[ threads ] %ld steps, %ld jumps (1 thread), %ld (2 threads)\n", one.steps, one.flow.extrapolations, two.flow.extrapolations);
   EXPECT_GT(one.k, 0.0);
-  EXPECT_EQ(one.k, two.k);
-  EXPECT_EQ(one.k_dissipation, two.k_dissipation);
+  EXPECT_EQ(one.steps, r.max_steps);
+  EXPECT_GE(one.flow.extrapolations, 1);
+  EXPECT_EQ(one.flow.extrapolations, two.flow.extrapolations);
+  EXPECT_EQ(std::memcmp(&one.k, &two.k, sizeof(double)), 0) << one.k << " vs " << two.k;
+  EXPECT_EQ(std::memcmp(&one.k_dissipation, &two.k_dissipation, sizeof(double)), 0) << one.k_dissipation << " vs " << two.k_dissipation;
+  for (const auto member : {&FlowField::rho, &FlowField::ux, &FlowField::uy, &FlowField::uz, &FlowField::node_dissipation}) {
+    const std::vector<double>&a = one.flow.*member, &b = two.flow.*member;
+    ASSERT_EQ(a.size(), b.size());
+    EXPECT_EQ(std::memcmp(a.data(), b.data(), a.size() * sizeof(double)), 0);
+  }
+  ASSERT_GT(lattice_one.size(), 19 * one.fluid_nodes * sizeof(double));
+  EXPECT_TRUE(lattice_one == lattice_two) << "the populations (or the jump's history) differ";
 }
