@@ -60,6 +60,8 @@ shearperm_script_test(crosscheck.openfoam foam/crosscheck_openfoam.py crosscheck
 set_tests_properties(crosscheck.openfoam PROPERTIES SKIP_RETURN_CODE 77)
 # upscale and fit-kc on the command line: Kozeny-Carman against scipy, bad fields and data get one line and exit 2
 shearperm_script_test(cli.upscale upscale/test_upscale_cli.py unit 120)
+# the checkerboard's Q1 values from an independent numpy/scipy bilinear solve, against `shearperm upscale`
+shearperm_script_test(upscale.checkerboard_reference upscale/checkerboard_reference.py unit 120)
 # the campaign on tests/pipeline/tiny.toml: finite headline numbers, the stage cache, resume after SIGKILL, bad input
 shearperm_script_test(cli.reproduce pipeline/test_reproduce_cli.py unit 900)
 # the report of a tiny campaign in headless Chromium (skipped without it)

@@ -2,6 +2,7 @@
 // rotated layered tensor, the 2-D checkerboard (Keller's duality), discrete mass conservation and
 // the Wiener bounds on random fields, closed cells.
 #include <cmath>
+#include <cstdio>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -97,24 +98,43 @@ CellField checkerboard(double k1, double k2) {
 
 TEST(DarcyFem, CheckerboardConvergesToTheGeometricMean) {
   // Keller (1964) / Matheron: an even two-dimensional checkerboard has k_eff = √(k1 k2) exactly.
-  // The corners of the squares are singular, so Q1 converges slowly (about h^0.8); an independent
-  // Q1 solution gave +11.7%, +6.6%, +3.8%, +2.2%, +1.28% at 4 to 64 elements per cell edge.
+  // The corners of the squares are singular, so Q1 converges slowly, at an order of about 0.8.
+  // `reference` is k_fem / √(k1 k2) - 1 of the same discrete problem (bilinear elements, 2-D, which
+  // the one-element-thick Q1 field equals) from an independent numpy/scipy solve written from the
+  // equations: tests/upscale/checkerboard_reference.py, printed by
+  //   /usr/bin/python3 tests/upscale/checkerboard_reference.py
+  // (ctest upscale.checkerboard_reference runs it against `shearperm upscale` at every level).
+  // Measured k / k_reference - 1: +4.0e-12, -5.0e-13, -8.8e-13, -4.2e-12, -2.3e-11 (the direct solver
+  // at 4, CG + incomplete Cholesky to a relative residual of 1e-10 beyond); bound 1e-10.
   const double k1 = 1e-12, k2 = 1e-11, exact = std::sqrt(k1 * k2);
   const CellField f = checkerboard(k1, k2);
   const int levels[5] = {4, 8, 16, 32, 64};
-  const double independent[5] = {0.117, 0.066, 0.038, 0.022, 0.0128};
-  double k[5];
+  const double reference[5] = {1.1729388606e-01, 6.6394367801e-02, 3.8099832234e-02, 2.2008352264e-02, 1.2758097044e-02};
+  double error[5];
   for (int l = 0; l < 5; ++l) {
     DarcyOptions o;
     o.refine = {levels[l], levels[l], 1};
-    k[l] = solve_darcy(f, 0, o).k_eff;
-    EXPECT_NEAR(k[l] / exact - 1, independent[l], 0.002) << levels[l] << " elements per cell edge";
+    const double k = solve_darcy(f, 0, o).k_eff;
+    error[l] = k / exact - 1;
+    std::printf("[ checkerboard ] %2d elements per cell edge: k / sqrt(k1 k2) - 1 = %+.10e, k / k_reference - 1 = %+.1e\n", levels[l], error[l],
+                (1 + error[l]) / (1 + reference[l]) - 1);
+    EXPECT_NEAR((1 + error[l]) / (1 + reference[l]), 1.0, 1e-10) << levels[l] << " elements per cell edge";
   }
-  EXPECT_LT(std::abs(k[4] / exact - 1), 0.015);
+  // The observed order log2(e_h / e_{h/2}) from the three finest refinements, 16 -> 32 -> 64
+  // (measured 0.792 and 0.787; the reference script's 0.821, 0.801, 0.792, 0.787 from 4 to 64):
+  // held to 0.79 ± 0.03. A first-order method would give 1, the smooth-solution Q1 rate 2.
+  for (int l = 2; l < 4; ++l) {
+    const double order = std::log2(error[l] / error[l + 1]);
+    std::printf("[ checkerboard ] observed order %d -> %d: %.4f\n", levels[l], levels[l + 1], order);
+    EXPECT_NEAR(order, 0.79, 0.03) << levels[l] << " -> " << levels[l + 1];
+  }
+  EXPECT_LT(std::abs(error[4]), 0.015);
   // Richardson (Aitken) extrapolation of the last three levels, the order estimated from them
-  const double d1 = k[3] - k[2], d2 = k[4] - k[3];
-  const double extrapolated = k[4] - d2 * d2 / (d2 - d1);
-  EXPECT_LT(std::abs(extrapolated / exact - 1), 0.003);
+  // (measured +2.5e-4, held within 1e-3)
+  const double d1 = error[3] - error[2], d2 = error[4] - error[3];
+  const double extrapolated = error[4] - d2 * d2 / (d2 - d1);
+  std::printf("[ checkerboard ] Aitken extrapolation of 16, 32, 64: %+.3e\n", extrapolated);
+  EXPECT_LT(std::abs(extrapolated), 1e-3);
 }
 
 CellField log_normal_field(std::array<int, 3> cells, unsigned seed) {
