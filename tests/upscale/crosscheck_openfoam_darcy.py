@@ -5,8 +5,11 @@ OpenFOAM checks alone. SHEARPERM_OPENFOAM_BASHRC names another bashrc, as for `s
 
 The fields: 3 x 3 x 1 unit cells of 4 mm (box 12 x 12 x 4 mm), scalar k, p = 1 / 0 on the two faces normal
 to the axis, no flow through the other four; k = Q L / (A dp). Each case is checked against a reference that
-does not involve the FEM, then k_foam / k_fem - 1 must lie in (-2%, 0]: the two-point flux
-converges from below, the conforming Q1 elements from above (see below):
+does not involve the FEM. Where that reference is exact for both discretisations (the first three cases)
+k_foam / k_fem - 1 must lie within its tolerance, either sign (measured -2e-11, -1.3e-5, -4.5e-5: OpenFOAM's
+solver tolerance); on the log-normal field it must be negative and above -2% (measured -0.54% along x and
+-0.62% along y; docs/validation.md): the two-point flux converges from below, the conforming Q1 elements
+from above (see below):
 - homogeneous k = 1e-11 m^2: OpenFOAM gives k back (1e-4; measured 2e-11): case, units, flux read-back;
 - layers, k of the column i only: harmonic mean along x, arithmetic mean along y (1e-4; measured 1e-5 and
   5e-5), exact in both discretisations; a transposed index (the field is x fastest) or a wrong face turns
@@ -309,6 +312,10 @@ def fem_k(binary, work, name, k, axis):
         raise SystemExit(f"{what}: no k_fem in its output ({type(e).__name__}: {e}): {res.stdout.strip()[:200]}")
 
 
+# references under which the FV and the FEM are both exact (k_foam / k_fem - 1 within the tolerance, any sign)
+EXACT = ("exact", "harmonic mean", "arithmetic mean")
+
+
 def main():
     sys.stdout.reconfigure(line_buffering=True)  # in order with the one-line failures on stderr
     if len(sys.argv) != 2:
@@ -347,9 +354,13 @@ def main():
             k_fem = fem_k(binary, work, name, k, axis)
             diff = r["k"] / k_fem - 1
             line += f"; k_fem = {k_fem:.6e}, k_foam / k_fem - 1 = {diff:+.3%}"
-            if not -0.02 < diff <= tol:  # where both are exact, to the reference's tolerance; else FV below Q1
-                failures.append(f"{name}: k_foam = {r['k']:.6e} and k_fem = {k_fem:.6e} differ by {diff:+.2%}"
-                                " (expected within 2% and not above: the two-point flux bounds Q1 from below)")
+            if what in EXACT:  # both discretizations reproduce the closed form: equal to its tolerance, either sign
+                if not abs(diff) < tol:
+                    failures.append(f"{name}: k_foam = {r['k']:.6e} and k_fem = {k_fem:.6e} differ by {diff:+.1e}"
+                                    f" (both exact here: expected within {tol:.0e})")
+            elif not -0.02 < diff < 0:  # the two-point flux below Q1, strictly (measured -0.54% and -0.62%)
+                failures.append(f"{name}: k_foam = {r['k']:.6e} and k_fem = {k_fem:.6e} differ by {diff:+.3%}"
+                                " (expected negative and above -2%: the two-point flux lies below Q1)")
         print(line)
     print(f"{time.time() - start:.1f} s")
     if failures:
