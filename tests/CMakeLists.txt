@@ -36,6 +36,10 @@ shearperm_gtest(test_micro SOURCES micro/test_micro.cpp micro/test_profiles.cpp 
 
 shearperm_gtest(test_upscale SOURCES upscale/test_darcy_fem.cpp upscale/test_kozeny_carman.cpp LIBS shearperm_upscale)
 
+# the fuzz targets' bodies and oracles (tests/fuzz/fuzz_targets.hpp) on their seed corpus, with this compiler
+shearperm_gtest(test_fuzz_oracles SOURCES fuzz/test_fuzz_oracles.cpp LIBS shearperm_voxel shearperm_dem shearperm_upscale shearperm_lbm)
+target_compile_definitions(test_fuzz_oracles PRIVATE SHEARPERM_FUZZ_CORPUS="${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus")
+
 shearperm_gtest(test_pipeline SOURCES pipeline/test_pipeline.cpp pipeline/test_stage_graph.cpp LIBS shearperm_pipeline)
 
 # Python scripts run on the shearperm binary (Debian's python3, see SHEARPERM_PYTHON)

@@ -1,9 +1,8 @@
-// libFuzzer: FIELD.json, the input of `shearperm upscale`.
-#include "fuzz_input.hpp"
-#include "upscale/cell_field_json.hpp"
+// libFuzzer: FIELD.json, the input of `shearperm upscale`. An accepted field must be valid (finite,
+// The body, its rejection rule and its oracles: fuzz_targets.hpp (shared with test_fuzz_oracles).
+#include "fuzz_targets.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  const auto path = shearperm::fuzz::write_input("field.json", data, size);
-  shearperm::fuzz::expect_input_error_or_success([&] { shearperm::upscale::read_cell_field_json(path.string()); });
+  shearperm::fuzz::one_input_cell_field(data, size);
   return 0;
 }

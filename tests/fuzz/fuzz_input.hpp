@@ -2,12 +2,13 @@
 // Shared by the libFuzzer targets (tests/fuzz/CMakeLists.txt): the readers take file paths, so each
 // input is written to a file of this process first; a rejected input must be an InputError whose
 // message is one line (docs/cli.md), anything else (another exception, a crash, a sanitizer report,
-// a hang) is a finding.
+// a hang) is a finding; an accepted input goes through the oracles of fuzz_oracles.hpp.
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
 #include <filesystem>
+#include <optional>
 #include <fstream>
 #include <string>
 #include <typeinfo>
@@ -39,6 +40,15 @@ void expect_input_error_or_success(Read&& read) {
     std::fprintf(stderr, "not an InputError (%s): %s\n", typeid(e).name(), e.what());
     std::abort();
   }
+}
+
+/// Runs `read` under the same rule; returns its result when the reader accepted the input, for the
+/// oracles of fuzz_oracles.hpp.
+template <class Read>
+auto accepted(Read&& read) -> std::optional<decltype(read())> {
+  std::optional<decltype(read())> out;
+  expect_input_error_or_success([&] { out.emplace(read()); });
+  return out;
 }
 
 }  // namespace shearperm::fuzz

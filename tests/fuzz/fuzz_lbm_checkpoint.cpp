@@ -1,9 +1,8 @@
-// libFuzzer: the LBM checkpoint reader (`perm --checkpoint F --resume`).
-#include "fuzz_input.hpp"
-#include "lbm/checkpoint.hpp"
+// libFuzzer: the LBM checkpoint reader (`perm --checkpoint F --resume`). An accepted checkpoint must
+// The body, its rejection rule and its oracles: fuzz_targets.hpp (shared with test_fuzz_oracles).
+#include "fuzz_targets.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  const auto path = shearperm::fuzz::write_input("perm.ck", data, size);
-  shearperm::fuzz::expect_input_error_or_success([&] { shearperm::lbm::read_checkpoint(path); });
+  shearperm::fuzz::one_input_lbm_checkpoint(data, size);
   return 0;
 }

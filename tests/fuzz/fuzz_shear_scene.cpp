@@ -1,9 +1,8 @@
-// libFuzzer: the `shearperm shear` / `reproduce` scene reader (TOML).
-#include "dem/shear_scene.hpp"
-#include "fuzz_input.hpp"
+// libFuzzer: the `shearperm shear` / `reproduce` scene reader (TOML). An accepted scene must be
+// The body, its rejection rule and its oracles: fuzz_targets.hpp (shared with test_fuzz_oracles).
+#include "fuzz_targets.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  const auto path = shearperm::fuzz::write_input("shear.toml", data, size);
-  shearperm::fuzz::expect_input_error_or_success([&] { shearperm::dem::load_shear_scene(path, {}); });
+  shearperm::fuzz::one_input_shear_scene(data, size);
   return 0;
 }
