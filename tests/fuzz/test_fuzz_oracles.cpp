@@ -48,6 +48,8 @@ TEST(FuzzOracles, WorldStateCorpus) { run_corpus("fuzz_world_state", one_input_w
 TEST(FuzzOracles, SeedsThatTheReadersAccept) {
   const std::string dir = SHEARPERM_FUZZ_CORPUS;
   EXPECT_TRUE(accepted([&] { return shearperm::voxel::read_particles_csv(dir + "/fuzz_particles_csv/box_periodic.csv"); }).has_value());
+  // numbers that need all 17 significant digits: a writer that prints fewer changes them
+  EXPECT_TRUE(accepted([&] { return shearperm::voxel::read_particles_csv(dir + "/fuzz_particles_csv/seventeen_digits.csv"); }).has_value());
   EXPECT_TRUE(accepted([&] { return shearperm::upscale::read_cell_field_json(dir + "/fuzz_cell_field/field.json"); }).has_value());
   // s4.ck is format 1, refused since format 2 (lbm/checkpoint.hpp); v2_4x3x3.ck was written by
   // write_checkpoint (a 30-step pressure-driven run on a 4 x 3 x 3 image, one solid voxel)
