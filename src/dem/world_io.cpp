@@ -1,5 +1,6 @@
 // World::save / World::load: a plain binary dump of the dynamic state (native byte order; a
 // checkpoint is read back by the same build on the same machine).
+#include <cmath>
 #include <cstdint>
 #include <istream>
 #include <ostream>
@@ -138,6 +139,20 @@ void World::check_loaded_indices() const {
   if (!same_size(p_.position, p_.velocity, p_.angular_velocity, p_.force, p_.torque, p_.rotation, p_.radius, p_.mass, p_.inertia,
                  p_.material, p_.motion, p_.driven_velocity, p_.driven_angular_velocity, p_.body, original_, built_at_))
     corrupt("a particle array of another length");
+  // a damaged number must not become the state (fuzz_world_state: a NaN position was loaded)
+  const auto finite = [](const auto& v) {
+    for (const auto& x : v)
+      if constexpr (std::is_same_v<std::decay_t<decltype(x)>, double>) {
+        if (!std::isfinite(x)) return false;
+      } else if (!x.allFinite()) {
+        return false;
+      }
+    return true;
+  };
+  if (!finite(p_.position) || !finite(p_.velocity) || !finite(p_.angular_velocity) || !finite(p_.force) || !finite(p_.torque) ||
+      !finite(p_.rotation) || !finite(p_.radius) || !finite(p_.mass) || !finite(p_.inertia) || !finite(p_.driven_velocity) ||
+      !finite(p_.driven_angular_velocity) || !std::isfinite(time_) || !std::isfinite(dt_))
+    corrupt("a non-finite number");
   for (std::size_t i = 0; i < n; ++i) {
     if (p_.material[i] < 0 || static_cast<std::size_t>(p_.material[i]) >= materials_.size()) corrupt("a material index out of range");
     if (p_.body[i] < -1 || p_.body[i] >= static_cast<int>(bodies_.size())) corrupt("a rigid body index out of range");
