@@ -100,6 +100,9 @@ void World::load(std::istream& is) {
   in.list(p_.position), in.list(p_.velocity), in.list(p_.angular_velocity), in.list(p_.force), in.list(p_.torque), in.list(p_.rotation);
   in.list(p_.radius), in.list(p_.mass), in.list(p_.inertia), in.list(p_.material), in.list(p_.motion);
   in.list(p_.driven_velocity), in.list(p_.driven_angular_velocity), in.list(p_.body);
+  // the lists must hold the announced particles (fuzz_world_state: lists of length 0 all agreed with
+  // each other, and a world of no particles was loaded into a scene of two)
+  if (p_.size() != n) throw std::runtime_error("checkpoint corrupt (a particle array of another length)");
   std::uint64_t bodies = 0;
   in.pod(bodies);
   if (bodies != bodies_.size()) throw std::runtime_error("the checkpoint has another number of rigid bodies");
