@@ -21,7 +21,7 @@ shearperm_gtest(test_voxel LIBS shearperm_voxel
 target_compile_definitions(test_voxel PRIVATE SHEARPERM_TEST_TMP="${CMAKE_BINARY_DIR}/test-tmp")
 
 add_executable(test_lbm lbm/test_channel_flows.cpp lbm/test_checkpoint.cpp lbm/test_permeability.cpp lbm/test_boundary_comparison.cpp
-  lbm/test_sphere_array.cpp lbm/test_mode_extrapolation.cpp)
+  lbm/test_sphere_array.cpp lbm/test_mode_extrapolation.cpp lbm/test_reference_kernel.cpp)
 target_link_libraries(test_lbm PRIVATE shearperm_lbm shearperm_voxel GTest::gtest_main)
 gtest_discover_tests(test_lbm TEST_FILTER -*Slow* PROPERTIES LABELS unit ENVIRONMENT ${SHEARPERM_TEST_OMP} DISCOVERY_TIMEOUT 60)
 gtest_discover_tests(test_lbm TEST_FILTER *Slow* TEST_SUFFIX .slow PROPERTIES LABELS slow TIMEOUT 3600 ENVIRONMENT ${SHEARPERM_TEST_OMP} DISCOVERY_TIMEOUT 60)
@@ -36,6 +36,10 @@ shearperm_gtest(test_core SOURCES core/test_grain_size.cpp LIBS shearperm_core)
 shearperm_gtest(test_micro SOURCES micro/test_micro.cpp micro/test_profiles.cpp LIBS shearperm_micro shearperm_dem)
 
 shearperm_gtest(test_upscale SOURCES upscale/test_darcy_fem.cpp upscale/test_kozeny_carman.cpp LIBS shearperm_upscale)
+
+# the fuzz targets' bodies and oracles (tests/fuzz/fuzz_targets.hpp) on their seed corpus, with this compiler
+shearperm_gtest(test_fuzz_oracles SOURCES fuzz/test_fuzz_oracles.cpp LIBS shearperm_voxel shearperm_dem shearperm_upscale shearperm_lbm)
+target_compile_definitions(test_fuzz_oracles PRIVATE SHEARPERM_FUZZ_CORPUS="${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus")
 
 shearperm_gtest(test_pipeline SOURCES pipeline/test_pipeline.cpp pipeline/test_stage_graph.cpp LIBS shearperm_pipeline)
 
@@ -61,6 +65,8 @@ shearperm_script_test(crosscheck.openfoam foam/crosscheck_openfoam.py crosscheck
 set_tests_properties(crosscheck.openfoam PROPERTIES SKIP_RETURN_CODE 77)
 # upscale and fit-kc on the command line: Kozeny-Carman against scipy, bad fields and data get one line and exit 2
 shearperm_script_test(cli.upscale upscale/test_upscale_cli.py unit 120)
+# the checkerboard's Q1 values from an independent numpy/scipy bilinear solve, against `shearperm upscale`
+shearperm_script_test(upscale.checkerboard_reference upscale/checkerboard_reference.py unit 120)
 # the campaign on tests/pipeline/tiny.toml: finite headline numbers, the stage cache, resume after SIGKILL, bad input
 shearperm_script_test(cli.reproduce pipeline/test_reproduce_cli.py unit 900)
 # the report of a tiny campaign in headless Chromium (skipped without it)

@@ -1,5 +1,6 @@
 // World::save / World::load: a plain binary dump of the dynamic state (native byte order; a
 // checkpoint is read back by the same build on the same machine).
+#include <cmath>
 #include <cstdint>
 #include <istream>
 #include <ostream>
@@ -100,6 +101,9 @@ void World::load(std::istream& is) {
   in.list(p_.position), in.list(p_.velocity), in.list(p_.angular_velocity), in.list(p_.force), in.list(p_.torque), in.list(p_.rotation);
   in.list(p_.radius), in.list(p_.mass), in.list(p_.inertia), in.list(p_.material), in.list(p_.motion);
   in.list(p_.driven_velocity), in.list(p_.driven_angular_velocity), in.list(p_.body);
+  // the lists must hold the announced particles (fuzz_world_state: lists of length 0 all agreed with
+  // each other, and a world of no particles was loaded into a scene of two)
+  if (p_.size() != n) throw std::runtime_error("checkpoint corrupt (a particle array of another length)");
   std::uint64_t bodies = 0;
   in.pod(bodies);
   if (bodies != bodies_.size()) throw std::runtime_error("the checkpoint has another number of rigid bodies");
@@ -143,6 +147,20 @@ void World::check_loaded_indices() const {
   if (!same_size(p_.position, p_.velocity, p_.angular_velocity, p_.force, p_.torque, p_.rotation, p_.radius, p_.mass, p_.inertia,
                  p_.material, p_.motion, p_.driven_velocity, p_.driven_angular_velocity, p_.body, original_, neighbours_.built_at))
     corrupt("a particle array of another length");
+  // a damaged number must not become the state (fuzz_world_state: a NaN position was loaded)
+  const auto finite = [](const auto& v) {
+    for (const auto& x : v)
+      if constexpr (std::is_same_v<std::decay_t<decltype(x)>, double>) {
+        if (!std::isfinite(x)) return false;
+      } else if (!x.allFinite()) {
+        return false;
+      }
+    return true;
+  };
+  if (!finite(p_.position) || !finite(p_.velocity) || !finite(p_.angular_velocity) || !finite(p_.force) || !finite(p_.torque) ||
+      !finite(p_.rotation) || !finite(p_.radius) || !finite(p_.mass) || !finite(p_.inertia) || !finite(p_.driven_velocity) ||
+      !finite(p_.driven_angular_velocity) || !std::isfinite(time_) || !std::isfinite(dt_))
+    corrupt("a non-finite number");
   for (std::size_t i = 0; i < n; ++i) {
     if (p_.material[i] < 0 || static_cast<std::size_t>(p_.material[i]) >= materials_.size()) corrupt("a material index out of range");
     if (p_.body[i] < -1 || p_.body[i] >= static_cast<int>(bodies_.size())) corrupt("a rigid body index out of range");
