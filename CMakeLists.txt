@@ -1,7 +1,7 @@
 cmake_minimum_required(VERSION 3.20)
 project(shearperm VERSION 0.1.0 LANGUAGES CXX)
 
-# Layout and module dependencies: docs/architecture.md (core <- voxel, lbm, dem <- micro <- upscale <- pipeline <- app).
+# Layout and module dependencies: docs/architecture.md (core <- voxel, lbm, dem <- micro <- shear, upscale <- pipeline <- app).
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
@@ -60,6 +60,7 @@ add_subdirectory(voxel)
 add_subdirectory(lbm)
 add_subdirectory(src/dem)
 add_subdirectory(src/micro)
+add_subdirectory(src/shear)
 add_subdirectory(src/upscale)
 add_subdirectory(src/pipeline)
 add_subdirectory(openfoam_case)

@@ -27,7 +27,7 @@ gtest_discover_tests(test_lbm TEST_FILTER -*Slow* PROPERTIES LABELS unit ENVIRON
 gtest_discover_tests(test_lbm TEST_FILTER *Slow* TEST_SUFFIX .slow PROPERTIES LABELS slow TIMEOUT 3600 ENVIRONMENT ${SHEARPERM_TEST_OMP} DISCOVERY_TIMEOUT 60)
 
 shearperm_gtest(test_dem LIBS shearperm_dem
-  SOURCES dem/test_chung_ooi.cpp dem/test_conservation.cpp dem/test_reference_cluster.cpp dem/test_rigid_body.cpp dem/test_compaction.cpp dem/test_simple_shear.cpp)
+  SOURCES dem/test_chung_ooi.cpp dem/test_conservation.cpp dem/test_reference_cluster.cpp dem/test_rigid_body.cpp dem/test_compaction.cpp dem/test_compaction_resume.cpp dem/test_simple_shear.cpp)
 target_compile_definitions(test_dem PRIVATE SHEARPERM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/dem/data")
 
 shearperm_gtest(test_core SOURCES core/test_grain_size.cpp LIBS shearperm_core)
@@ -51,6 +51,8 @@ shearperm_script_test(cli.bad_input cli/test_bad_input.py unit 120)
 shearperm_script_test(cli.dem cli/test_dem_cli.py unit 300)
 shearperm_script_test(cli.shear cli/test_shear_cli.py unit 900)
 shearperm_script_test(cli.shear_resume cli/test_shear_resume.py unit 300)
+# a SIGKILL during the compaction, --resume from RUN/compaction.bin: the same packing and history
+shearperm_script_test(cli.compaction_resume cli/test_compaction_resume.py unit 300)
 # quasi-static: halving the inertial number leaves the stress ratio unchanged (two runs of the small scene)
 shearperm_script_test(shear.inertial_number shear/check_inertial_number.py slow 3600)
 # YADE on the same scenes: impacts (Chung & Ooi 1-2, oblique Mindlin), compaction, simple shear (tests/yade/)

@@ -15,6 +15,7 @@
 
 #include "common.hpp"
 #include "pipeline/campaign.hpp"
+#include "shear/experiment.hpp"
 
 namespace shearperm::app {
 namespace {
@@ -79,20 +80,20 @@ Subcommand add_reproduce(CLI::App& root, const GlobalOptions& global) {
   return {cmd, [o, &global] {
     pipeline::CampaignRequest r;
     r.scene = o->scene, r.out = o->out, r.overrides = o->overrides, r.from = o->from, r.only = o->only, r.quiet = global.quiet;
-    r.run_shear = [o, &global](const std::filesystem::path& run_dir, bool resume) {
-      ShearOptions s;
-      s.scene = o->scene, s.output = run_dir.string(), s.resume = resume;
-      for (const std::string& set : o->overrides)  // campaign settings are not the shear run's (nor its checkpoint's)
-        if (set.rfind("campaign.", 0) != 0) s.overrides.push_back(set);
-      run_shear(s, global.quiet);
-    };
-    r.run_short_shear = [o](const std::filesystem::path& run_dir, const std::vector<std::string>& extra) {
-      ShearOptions s;
-      s.scene = o->scene, s.output = run_dir.string();
+    // campaign settings are not the shear run's (nor its checkpoint's)
+    const auto shear_overrides = [o] {
+      std::vector<std::string> out;
       for (const std::string& set : o->overrides)
-        if (set.rfind("campaign.", 0) != 0) s.overrides.push_back(set);
-      s.overrides.insert(s.overrides.end(), extra.begin(), extra.end());
-      run_shear(s, true);
+        if (set.rfind("campaign.", 0) != 0) out.push_back(set);
+      return out;
+    };
+    r.run_shear = [o, shear_overrides, &global](const std::filesystem::path& run_dir, bool resume) {
+      shear::run_experiment({o->scene, shear_overrides(), run_dir, resume, global.quiet, false});
+    };
+    r.run_short_shear = [o, shear_overrides](const std::filesystem::path& run_dir, const std::vector<std::string>& extra) {
+      std::vector<std::string> overrides = shear_overrides();
+      overrides.insert(overrides.end(), extra.begin(), extra.end());
+      shear::run_experiment({o->scene, overrides, run_dir, false, true, false});
     };
     r.run_report = [&global](const std::filesystem::path& out) { make_report(out, global.quiet); };
     r.report_fingerprint = report_generator_fingerprint();

@@ -60,24 +60,6 @@ void make_report(const std::filesystem::path& out, bool quiet);
 /// A fingerprint of the report generator's source, so that a changed generator remakes the report.
 std::string report_generator_fingerprint();
 
-/// `shearperm shear` (cmd_shear.cpp): the simple shear run into `output`; returns summary.json's
-/// object (compaction.json's with compaction_only). Throws InputError for bad scenes.
-struct ShearOptions {
-  std::string scene, output;
-  std::vector<std::string> overrides;
-  bool resume = false, compaction_only = false;
-};
-nlohmann::json run_shear(const ShearOptions& options, bool quiet);
-
-/// The micro stage of a shear run (cmd_micro.cpp), also run at the end of `shear`.
-struct MicroOptions {
-  double from = 0.10, to = 0.12;  // snapshot strains of the increment (the paper's Fig. 8); else the last two
-  double slab = 0;                // m, 0: D50
-  double cell = 0;                // m, 0: 4 D50
-  int bins = 18;
-};
-nlohmann::json analyse_shear_run(const std::filesystem::path& run, const MicroOptions& options);
-
 /// Parses "x0,y0,z0,x1,y1,z1" (metres) for an option; throws InputError.
 voxel::Box parse_box(const std::string& text, const std::string& option);
 
@@ -94,16 +76,5 @@ PackingFrame resolve_frame(const voxel::Packing& packing, const std::string& pac
 
 /// Prints `result` on stdout and, when `out_path` is not empty, writes it there atomically.
 void emit_json(const nlohmann::json& result, const std::string& out_path);
-
-/// A run's identity for its checkpoints: the scene text, the overrides and the thread count.
-std::uint64_t run_fingerprint(const std::string& scene, const std::vector<std::string>& overrides, int threads);
-/// Writes `magic` (8 bytes), the fingerprint, then `body`, atomically and synced.
-void write_checkpoint(const std::filesystem::path& path, const std::string& magic, std::uint64_t fingerprint,
-                      const std::function<void(std::ostream&)>& body);
-/// Checks the magic and the fingerprint, then lets `body` read the rest. Throws InputError naming
-/// the file for another kind of file, another run, or a truncated one (body's runtime_error).
-void read_checkpoint(const std::filesystem::path& path, const std::string& magic, std::uint64_t fingerprint,
-                     const std::function<void(std::istream&)>& body);
-
 
 }  // namespace shearperm::app

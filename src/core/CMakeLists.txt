@@ -7,6 +7,8 @@ add_library(shearperm_core
   csv_table.cpp
   contact_stress.cpp
   memory.cpp
-  binary_io.cpp)
+  binary_io.cpp
+  progress.cpp
+  paper.cpp)
 target_include_directories(shearperm_core PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(shearperm_core PUBLIC Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json PRIVATE OpenMP::OpenMP_CXX)

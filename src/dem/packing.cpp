@@ -3,6 +3,9 @@
 #include "core/contact_stress.hpp"
 
 #include <algorithm>
+#include <istream>
+#include <ostream>
+#include <type_traits>
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -185,118 +188,173 @@ double off_aim(const StressError& e, const Vec3& aim) { return (e.relative - aim
 }  // namespace
 
 CompactionResult compact_isotropic(World& w, const CompactionSettings& s) {
+  IsotropicCompaction c(w, s);
+  while (!c.finished()) c.advance();
+  return c.finish();
+}
+
+// relax, enthalpy: the cell's strains descend with the grains (CellDof, fire_step), kicked by
+// f = virial - σ* V each step, and stop with them; no servo. Measured on the default scene, the
+// packing creeps (φ 0.652 -> 0.654) at the same pace in steps as below, but no cycles are added.
+// relax, restrain: the servo is off while FIRE finds the static equilibrium of the grains in the fixed cell
+// (a fixed energy landscape; a moving cell keeps setting off rearrangements, and near jamming they
+// never die out). A minimum whose stresses have drifted out of the tolerance is strained back by
+// the servo, and relaxed again; a drift beyond drift_limit (10%) brings the servo back at once
+// (on the default scene, a relaxation let run on fell from 413 to 103 kPa over 130,000 steps).
+// Relaxing lowers the stresses (the grains settle into the pores the servo's compression left), so each restrain
+// aims past the target by the change the last relaxation showed on that axis (at most 5%): aiming at
+// the target itself let the next minimum drift out again, 4 to 25 times over on one 2,197-grain
+// cell depending on the step.
+IsotropicCompaction::IsotropicCompaction(World& w, const CompactionSettings& s)
+    : w_(w), s_(s), every_(std::max(1L, s.measure_every)), nominal_dt_(w.dt()) {
   check(w, s);
-  CompactionResult out;
-  enum class Phase { gas, approach, relax } phase = Phase::gas;
-  // relax, enthalpy: the cell's strains descend with the grains (CellDof, fire_step), kicked by
-  // f = virial - σ* V each step, and stop with them; no servo. Measured on the default scene, the
-  // packing creeps (φ 0.652 -> 0.654) at the same pace in steps as below, but no cycles are added.
-  // relax, restrain: the servo is off while FIRE finds the static equilibrium of the grains in the fixed cell
-  // (a fixed energy landscape; a moving cell keeps setting off rearrangements, and near jamming they
-  // never die out). A minimum whose stresses have drifted out of the tolerance is strained back by
-  // the servo, and relaxed again; a drift beyond drift_limit (10%) brings the servo back at once
-  // (on the default scene, a relaxation let run on fell from 413 to 103 kPa over 130,000 steps).
-  // Relaxing lowers the stresses (the grains settle into the pores the servo's compression left), so each restrain
-  // aims past the target by the change the last relaxation showed on that axis (at most 5%): aiming at
-  // the target itself let the next minimum drift out again, 4 to 25 times over on one 2,197-grain
-  // cell depending on the step.
-  bool servo = true;
-  Vec3 aim = Vec3::Zero(), relax_start = Vec3::Zero();
-  const long every = std::max(1L, s.measure_every);
-  bool done = false;
-  long held = 0;  // steps the equilibrium tests have held
-  const double nominal_dt = w.dt();
   // FIRE's step may grow to fire_max_step of the critical (Rayleigh) step, whatever the World's own
   // step: a cap of a multiple of the World's step put a larger step past stability, where FIRE stalls
-  const FireState fresh{nominal_dt, std::max(1.0, s.fire_max_step * w.critical_step() / nominal_dt)};
-  FireState fire = fresh;
-  const bool enthalpy = s.relax == CompactionSettings::Relax::enthalpy;
-  CellDof cell;  // enthalpy: the cell's strain rates, forces and piston masses
-  std::vector<World::Contact> contacts;  // refilled at each evaluation (its capacity kept: no page faults)
-  for (out.steps = 0; out.steps < s.max_steps && !done; ++out.steps) {
-    if (out.steps % every == 0) {
-      w.contacts(contacts);  // once per evaluation: the stress and the unbalanced force
-      const StressError e = stress_error(w, contacts, s.target_mean_stress);
-      CompactionSettings::Progress pr{out.steps, "gas", solid_fraction(w), e.sigma.trace() / 3, 0, 0};
-      if (phase == Phase::gas && (pr.solid_fraction >= s.quasi_static_from || pr.mean_stress >= 0.5 * s.target_mean_stress)) phase = Phase::approach;
-      if (phase == Phase::approach && e.largest < s.stress_tolerance) {
-        phase = Phase::relax, servo = false, relax_start = e.relative;
-        if (enthalpy) cell = CellDof{Vec3::Zero(), cell_force(w, s.target_mean_stress), andersen_piston_mass(w)};
-      }
-      const auto measure_stillness = [&] {
-        const Energy en = w.energy();
-        pr.unbalanced = unbalanced_force_ratio(w, contacts);
-        pr.kinetic_to_elastic = en.elastic > 0 ? en.kinetic / en.elastic : 1e300;
-        return pr.unbalanced < s.max_unbalanced && pr.kinetic_to_elastic < s.max_kinetic_to_elastic;
-      };
-      if (phase == Phase::relax && enthalpy) {
-        // the enthalpy's minimum: still, and every normal stress at σ*; then held in a fixed cell
-        const bool at_minimum = measure_stillness() && e.largest < s.stress_tolerance;
-        held = at_minimum ? held + (held == 0 ? 1 : every) : 0;
-        if (held > 0) w.set_dt(nominal_dt), cell.rate = Vec3::Zero();
-        done = held > s.hold_steps;
-      } else if (phase == Phase::relax) {
-        if (servo && off_aim(e, aim) < 0.5 * s.stress_tolerance) servo = false, fire = fresh, relax_start = e.relative;
-        if (!servo && e.largest > s.drift_limit) servo = true, aim = Vec3::Zero();
-        if (!servo) {
-          const bool still = measure_stillness();
-          // a relaxation whose stresses are out of the tolerance when it is nearly still (within
-          // early_restrain of the unbalanced-force limit, its square of the kinetic one) will not end
-          // at the target: restrain it then rather than relaxing it fully first
-          const double f = s.early_restrain;
-          const bool nearly_still = pr.unbalanced < f * s.max_unbalanced && pr.kinetic_to_elastic < f * f * s.max_kinetic_to_elastic;
-          if ((still || nearly_still) && e.largest >= s.stress_tolerance) {  // a minimum, or nearly, but not at the target
-            servo = true, ++out.restrains;
-            for (int a = 0; a < 3; ++a) aim[a] = std::clamp(s.aim_fraction * (relax_start[a] - e.relative[a]), -0.05, 0.05);
-          }
-          // the tests must keep holding for hold_steps of plain dynamics (no FIRE): a state FIRE has
-          // just quenched is not yet known to be static
-          held = still && !servo ? held + (held == 0 ? 1 : every) : 0;
-          if (held > 0) w.set_dt(nominal_dt);  // the hold is plain dynamics at the World's own step
-          done = held > s.hold_steps;
-        } else {
-          held = 0;
-        }
-      } else {
-        held = 0;
-        w.set_dt(nominal_dt);
-      }
-      // while FIRE relaxes, a gentle servo (relax_gain) may follow the creep of the stresses
-      const bool creep_servo = phase == Phase::relax && !servo && held == 0 && s.relax_gain > 0;
-      const Vec3 rate = phase == Phase::relax && enthalpy   ? cell.rate
-                        : phase == Phase::gas               ? Vec3::Constant(-s.gas_rate)
-                        : phase == Phase::approach || servo ? servo_rate(e, phase == Phase::relax ? aim : Vec3::Zero(), s.gain, s)
-                        : creep_servo                       ? servo_rate(e, Vec3::Zero(), s.relax_gain, s)
-                                                            : Vec3::Zero();
-      pr.phase = phase == Phase::gas ? "gas" : phase == Phase::approach ? "approach" : servo ? "relax (servo)" : "relax";
-      w.set_box_strain_rate(done ? Vec3::Zero() : rate);
-      if (s.progress) s.progress(pr);
-      if (done) break;
-    }
-    (phase == Phase::gas ? out.gas_steps : phase == Phase::approach ? out.approach_steps : out.relax_steps) += 1;
-    const bool descending = phase == Phase::relax && held == 0;
-    const bool cell_moves = descending && enthalpy;
-    if (cell_moves) {  // the cell's leap-frog kick, with the forces at t_n (cell.force: of the state now)
-      cell.rate += w.dt() * cell.force.cwiseQuotient(cell.mass);
-      w.set_box_strain_rate(cell.rate);
-    }
-    w.step();
-    // once per step, after the forces: FIRE reads it, and the next kick (FIRE changes only velocities)
-    if (phase == Phase::relax && enthalpy) cell.force = cell_force(w, s.target_mean_stress);
-    if (descending) fire_step(w, fire, cell_moves ? &cell : nullptr);
+  fresh_ = FireState{nominal_dt_, std::max(1.0, s.fire_max_step * w.critical_step() / nominal_dt_)};
+  fire_ = fresh_;
+  enthalpy_ = s.relax == CompactionSettings::Relax::enthalpy;
+}
+
+void IsotropicCompaction::advance() {
+  if (out_.steps % every_ == 0) {
+    evaluate();
+    if (done_) return;
   }
+  step();
+  ++out_.steps;
+}
+
+void IsotropicCompaction::evaluate() {
+  const CompactionSettings& s = s_;
+  World& w = w_;
+  w.contacts(contacts_);  // once per evaluation: the stress and the unbalanced force
+  const StressError e = stress_error(w, contacts_, s.target_mean_stress);
+  CompactionSettings::Progress pr{out_.steps, "gas", solid_fraction(w), e.sigma.trace() / 3, 0, 0};
+  if (phase_ == Phase::gas && (pr.solid_fraction >= s.quasi_static_from || pr.mean_stress >= 0.5 * s.target_mean_stress)) phase_ = Phase::approach;
+  if (phase_ == Phase::approach && e.largest < s.stress_tolerance) {
+    phase_ = Phase::relax, servo_ = false, relax_start_ = e.relative;
+    if (enthalpy_) cell_ = CellDof{Vec3::Zero(), cell_force(w, s.target_mean_stress), andersen_piston_mass(w)};
+  }
+  const auto measure_stillness = [&] {
+    const Energy en = w.energy();
+    pr.unbalanced = unbalanced_force_ratio(w, contacts_);
+    pr.kinetic_to_elastic = en.elastic > 0 ? en.kinetic / en.elastic : 1e300;
+    return pr.unbalanced < s.max_unbalanced && pr.kinetic_to_elastic < s.max_kinetic_to_elastic;
+  };
+  if (phase_ == Phase::relax && enthalpy_) {
+    // the enthalpy's minimum: still, and every normal stress at σ*; then held in a fixed cell
+    const bool at_minimum = measure_stillness() && e.largest < s.stress_tolerance;
+    held_ = at_minimum ? held_ + (held_ == 0 ? 1 : every_) : 0;
+    if (held_ > 0) w.set_dt(nominal_dt_), cell_.rate = Vec3::Zero();
+    done_ = held_ > s.hold_steps;
+  } else if (phase_ == Phase::relax) {
+    if (servo_ && off_aim(e, aim_) < 0.5 * s.stress_tolerance) servo_ = false, fire_ = fresh_, relax_start_ = e.relative;
+    if (!servo_ && e.largest > s.drift_limit) servo_ = true, aim_ = Vec3::Zero();
+    if (!servo_) {
+      const bool still = measure_stillness();
+      // a relaxation whose stresses are out of the tolerance when it is nearly still (within
+      // early_restrain of the unbalanced-force limit, its square of the kinetic one) will not end
+      // at the target: restrain it then rather than relaxing it fully first
+      const double f = s.early_restrain;
+      const bool nearly_still = pr.unbalanced < f * s.max_unbalanced && pr.kinetic_to_elastic < f * f * s.max_kinetic_to_elastic;
+      if ((still || nearly_still) && e.largest >= s.stress_tolerance) {  // a minimum, or nearly, but not at the target
+        servo_ = true, ++out_.restrains;
+        for (int a = 0; a < 3; ++a) aim_[a] = std::clamp(s.aim_fraction * (relax_start_[a] - e.relative[a]), -0.05, 0.05);
+      }
+      // the tests must keep holding for hold_steps of plain dynamics (no FIRE): a state FIRE has
+      // just quenched is not yet known to be static
+      held_ = still && !servo_ ? held_ + (held_ == 0 ? 1 : every_) : 0;
+      if (held_ > 0) w.set_dt(nominal_dt_);  // the hold is plain dynamics at the World's own step
+      done_ = held_ > s.hold_steps;
+    } else {
+      held_ = 0;
+    }
+  } else {
+    held_ = 0;
+    w.set_dt(nominal_dt_);
+  }
+  // while FIRE relaxes, a gentle servo (relax_gain) may follow the creep of the stresses
+  const bool creep_servo = phase_ == Phase::relax && !servo_ && held_ == 0 && s.relax_gain > 0;
+  const Vec3 rate = phase_ == Phase::relax && enthalpy_   ? cell_.rate
+                    : phase_ == Phase::gas                ? Vec3::Constant(-s.gas_rate)
+                    : phase_ == Phase::approach || servo_ ? servo_rate(e, phase_ == Phase::relax ? aim_ : Vec3::Zero(), s.gain, s)
+                    : creep_servo                         ? servo_rate(e, Vec3::Zero(), s.relax_gain, s)
+                                                          : Vec3::Zero();
+  pr.phase = phase_ == Phase::gas ? "gas" : phase_ == Phase::approach ? "approach" : servo_ ? "relax (servo)" : "relax";
+  w.set_box_strain_rate(done_ ? Vec3::Zero() : rate);
+  if (s.progress) s.progress(pr);
+}
+
+void IsotropicCompaction::step() {
+  World& w = w_;
+  (phase_ == Phase::gas ? out_.gas_steps : phase_ == Phase::approach ? out_.approach_steps : out_.relax_steps) += 1;
+  const bool descending = phase_ == Phase::relax && held_ == 0;
+  const bool cell_moves = descending && enthalpy_;
+  if (cell_moves) {  // the cell's leap-frog kick, with the forces at t_n (cell.force: of the state now)
+    cell_.rate += w.dt() * cell_.force.cwiseQuotient(cell_.mass);
+    w.set_box_strain_rate(cell_.rate);
+  }
+  w.step();
+  // once per step, after the forces: FIRE reads it, and the next kick (FIRE changes only velocities)
+  if (phase_ == Phase::relax && enthalpy_) cell_.force = cell_force(w, s_.target_mean_stress);
+  if (descending) fire_step(w, fire_, cell_moves ? &cell_ : nullptr);
+}
+
+CompactionResult IsotropicCompaction::finish() {
+  World& w = w_;
+  CompactionResult out = out_;
   w.set_box_strain_rate(Vec3::Zero());
-  w.set_dt(nominal_dt);
-  out.reached = done;
+  w.set_dt(nominal_dt_);
+  out.reached = done_;
   out.stress = world_stress(w);
   out.mean_stress = out.stress.trace() / 3;
-  for (int a = 0; a < 3; ++a) out.largest_stress_deviation = std::max(out.largest_stress_deviation, std::abs(out.stress(a, a) / s.target_mean_stress - 1));
+  for (int a = 0; a < 3; ++a) out.largest_stress_deviation = std::max(out.largest_stress_deviation, std::abs(out.stress(a, a) / s_.target_mean_stress - 1));
   out.solid_fraction = solid_fraction(w);
   out.unbalanced = unbalanced_force_ratio(w);
   const Energy e = w.energy();
   out.kinetic_to_elastic = e.elastic > 0 ? e.kinetic / e.elastic : 0.0;
   out.network = contact_network(w);
   return out;
+}
+
+namespace {
+
+template <class T>
+void put(std::ostream& os, const T& v) {
+  static_assert(std::is_trivially_copyable_v<T>);
+  os.write(reinterpret_cast<const char*>(&v), sizeof v);
+}
+template <class T>
+void get(std::istream& is, T& v) {
+  if (!is.read(reinterpret_cast<char*>(&v), sizeof v)) throw std::runtime_error("compaction checkpoint truncated");
+}
+void put_vec(std::ostream& os, const Vec3& v) { put(os, v[0]), put(os, v[1]), put(os, v[2]); }
+void get_vec(std::istream& is, Vec3& v) { get(is, v[0]), get(is, v[1]), get(is, v[2]); }
+
+}  // namespace
+
+// the layout: docs/formats.md (compaction checkpoint); bools as one byte each, checked on reading
+void IsotropicCompaction::save(std::ostream& os) const {
+  put(os, out_.steps), put(os, out_.gas_steps), put(os, out_.approach_steps), put(os, out_.relax_steps), put(os, out_.restrains);
+  put(os, static_cast<std::uint8_t>(phase_)), put(os, static_cast<std::uint8_t>(servo_)), put(os, static_cast<std::uint8_t>(done_));
+  put_vec(os, aim_), put_vec(os, relax_start_);
+  put(os, held_), put(os, nominal_dt_);
+  for (const FireState* f : {&fresh_, &fire_}) put(os, f->nominal_dt), put(os, f->max_dt_factor), put(os, f->alpha), put(os, f->downhill_steps);
+  put_vec(os, cell_.rate), put_vec(os, cell_.force), put_vec(os, cell_.mass);
+  if (!os) throw std::runtime_error("cannot write the compaction checkpoint");
+}
+
+void IsotropicCompaction::load(std::istream& is) {
+  get(is, out_.steps), get(is, out_.gas_steps), get(is, out_.approach_steps), get(is, out_.relax_steps), get(is, out_.restrains);
+  std::uint8_t phase = 0, servo = 0, done = 0;
+  get(is, phase), get(is, servo), get(is, done);
+  if (phase > 2 || servo > 1 || done > 1) throw std::runtime_error("compaction checkpoint corrupt (a phase or flag out of range)");
+  phase_ = static_cast<Phase>(phase), servo_ = servo == 1, done_ = done == 1;
+  get_vec(is, aim_), get_vec(is, relax_start_);
+  get(is, held_), get(is, nominal_dt_);
+  for (FireState* f : {&fresh_, &fire_}) get(is, f->nominal_dt), get(is, f->max_dt_factor), get(is, f->alpha), get(is, f->downhill_steps);
+  get_vec(is, cell_.rate), get_vec(is, cell_.force), get_vec(is, cell_.mass);
+  if (out_.steps < 0 || held_ < 0) throw std::runtime_error("compaction checkpoint corrupt (a negative counter)");
 }
 
 }  // namespace shearperm::dem

@@ -4,6 +4,8 @@
 // by shrinking the cell under a stress servo to a target mean stress (Eq. 3).
 #include <cstdint>
 #include <functional>
+#include <iosfwd>
+#include <vector>
 
 #include "core/grain_size.hpp"
 #include "dem/equilibrium.hpp"
@@ -133,5 +135,43 @@ void fire_step(World& w, FireState& state, CellDof* cell = nullptr);
 /// the friction (the paper compacts frictionless, then restores it). Throws std::invalid_argument
 /// for a box not periodic in all axes or non-positive rates, stresses or tolerances.
 CompactionResult compact_isotropic(World& w, const CompactionSettings& s);
+
+/// compact_isotropic one step at a time, so that a caller can checkpoint it between steps:
+///   IsotropicCompaction c(w, s); while (!c.finished()) c.advance(); result = c.finish();
+/// is compact_isotropic. save() writes the loop's own state (phase, servo and its aim, FIRE's and
+/// the cell's state, the hold and phase counters); the World is saved beside it (World::save), and
+/// load() into a compaction built on a World of the same scene, with World::load, continues bit
+/// for bit.
+class IsotropicCompaction {
+public:
+  /// Throws std::invalid_argument as compact_isotropic does.
+  IsotropicCompaction(World& w, const CompactionSettings& s);
+  bool finished() const { return done_ || out_.steps >= s_.max_steps; }
+  /// One pass of the loop: the servo's evaluation when due (every measure_every steps), then one step.
+  void advance();
+  long steps() const { return out_.steps; }
+  /// The measures at the end; the World's strain rate and time step are restored.
+  CompactionResult finish();
+  void save(std::ostream& os) const;
+  /// Throws std::runtime_error for a truncated or damaged stream.
+  void load(std::istream& is);
+
+private:
+  enum class Phase : std::uint8_t { gas, approach, relax };
+  void evaluate();
+  void step();
+
+  World& w_;
+  CompactionSettings s_;
+  CompactionResult out_;
+  Phase phase_ = Phase::gas;
+  bool servo_ = true, done_ = false, enthalpy_ = false;
+  Vec3 aim_ = Vec3::Zero(), relax_start_ = Vec3::Zero();
+  long every_ = 1, held_ = 0;  // held_: steps the equilibrium tests have held
+  double nominal_dt_ = 0;
+  FireState fresh_, fire_;
+  CellDof cell_;                         // enthalpy: the cell's strain rates, forces and piston masses
+  std::vector<World::Contact> contacts_;  // refilled at each evaluation (its capacity kept: no page faults)
+};
 
 }  // namespace shearperm::dem

@@ -1,6 +1,7 @@
 #include "dem/shear_scene.hpp"
 
 #include <cmath>
+#include <sstream>
 
 #include "dem/scene_toml.hpp"
 
@@ -123,13 +124,23 @@ ShearScene load_shear_scene(const std::filesystem::path& path, const std::vector
   read_shear(rd, section(rd, root, "shear", empty), s);
   const toml::table& run = section(rd, root, "run", empty);
   std::set<std::string> keys = scene_toml::kSettingsKeys;
-  keys.insert({"history_every", "checkpoint_every"});
+  keys.insert({"history_every", "checkpoint_every", "compaction_checkpoint_every"});
   rd.only_keys(run, "run", keys);
   scene_toml::read_settings(rd, run, s.settings);
   s.history_every = static_cast<long>(rd.number(run, "history_every").value_or(0.0));
   s.checkpoint_every = static_cast<long>(rd.number(run, "checkpoint_every").value_or(0.0));
-  if (s.history_every < 0 || s.checkpoint_every < 0) rd.fail(run, "history_every and checkpoint_every must be >= 0");
+  s.compaction_checkpoint_every = static_cast<long>(rd.number(run, "compaction_checkpoint_every").value_or(0.0));
+  if (s.history_every < 0 || s.checkpoint_every < 0 || s.compaction_checkpoint_every < 0)
+    rd.fail(run, "history_every, checkpoint_every and compaction_checkpoint_every must be >= 0");
   return s;
+}
+
+std::string shear_scene_text(const std::filesystem::path& scene, const std::vector<std::string>& overrides) {
+  toml::table root = scene_toml::parse_with_overrides(scene, overrides);
+  root.erase("campaign");
+  std::ostringstream out;
+  out << toml::toml_formatter(root, toml::format_flags::none);
+  return out.str();
 }
 
 }  // namespace shearperm::dem

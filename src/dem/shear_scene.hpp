@@ -11,7 +11,8 @@
 //                (2 d50), snapshot_every (0.02), ramp_strain (0.002), servo_gain (0.2), settle_hold (500),
 //                settle_tolerance (0.02)
 //   [run]        dt, safety (0.3), tangential, mass_damping, skin, damping_components, damping_mass,
-//                history_every (steps; 0: every 0.1% strain), checkpoint_every (steps; 0: every 1% strain)
+//                history_every (steps; 0: every 0.1% strain), checkpoint_every (steps; 0: every 1% strain),
+//                compaction_checkpoint_every (steps; 0: kCompactionCheckpointEvery)
 // The shear rate follows from the inertial number I = γ̇ d50 √(ρ/σ_yy) (GDR MiDi 2004; I <= 1e-3
 // is quasi-static).
 #include <cstdint>
@@ -40,6 +41,7 @@ struct ShearScene {
   double settle_tolerance = 0.02;
   Settings settings;
   long history_every = 0, checkpoint_every = 0;  // steps (0: by strain, see above)
+  long compaction_checkpoint_every = 0;          // steps between the compaction's checkpoints (0: kCompactionCheckpointEvery)
   std::string source;
 
   /// The sparse cell: `size` scaled so that the grains at expected_solid_fraction fill it.
@@ -51,5 +53,13 @@ struct ShearScene {
 /// inertial number, strain or snapshot interval, a platen thickness over a quarter of the height,
 /// and a malformed --set override.
 ShearScene load_shear_scene(const std::filesystem::path& path, const std::vector<std::string>& overrides);
+
+/// The compaction's checkpoint interval when the scene gives none: on the default scene (~15,000
+/// grains, two threads) 10,000 steps take ~12 s and a checkpoint well under 1% of that.
+inline constexpr long kCompactionCheckpointEvery = 10000;
+
+/// The scene as the shear run sees it (overrides applied, [campaign] left out), as canonical TOML
+/// text: the shear's fingerprint (summary.json's scene_fingerprint; the campaign's shear stage).
+std::string shear_scene_text(const std::filesystem::path& scene, const std::vector<std::string>& overrides);
 
 }  // namespace shearperm::dem

@@ -88,6 +88,7 @@ void World::save(std::ostream& os) const {
   o.pod(static_cast<std::uint64_t>(finished_.size()));
   for (const auto& [key, r] : finished_) o.pod(r);
   o.pod(energy_);
+  o.vec(built_stretch_);  // the cell's stretch since the list build (a compaction strains the cell): the rebuild test reads it
   if (!os) throw std::runtime_error("cannot write the checkpoint");
 }
 
@@ -125,6 +126,7 @@ void World::load(std::istream& is) {
     finished_[{r.i, r.j}] = r;
   }
   in.pod(energy_);
+  in.vec(built_stretch_);
   check_loaded_indices();
   affine_virial_ = affine_virial();  // what the force evaluation that made the saved forces summed
 }

@@ -10,6 +10,7 @@
 #include "core/csv_table.hpp"
 #include "lbm/permeability.hpp"
 #include "pipeline/campaign_settings.hpp"
+#include "shear/run_dir.hpp"
 #include "pipeline/stage_ledger.hpp"
 #include "voxel/morphology.hpp"
 #include "voxel/voxelize.hpp"
@@ -64,9 +65,9 @@ nlohmann::json solve(const voxel::Image& image, const CalibrateLbm& lbm, const s
 /// The short shear's measures from its own files (history.csv, summary.json); a run the World
 /// stopped is a blow-up with its message.
 nlohmann::json dem_measures(const fs::path& run, double safety) {
-  std::ifstream in(run / "summary.json");
+  std::ifstream in(shear::RunDir(run).summary());
   const nlohmann::json s = nlohmann::json::parse(in);
-  const CsvTable h = read_csv_table(run / "history.csv");
+  const CsvTable h = read_csv_table(shear::RunDir(run).history());
   const auto &strain = h.column("strain"), &ratio = h.column("stress_ratio"), &balance = h.column("energy_balance"), &work = h.column("external_work");
   // the balance's largest excursion over the run, relative to the work the platen put in by its end
   double drift = 0, work_in = 0, residual = 0;
@@ -92,12 +93,12 @@ nlohmann::json dem_measures(const fs::path& run, double safety) {
 
 /// A finished short shear of this very scene (the LBM settings changed, not the DEM's).
 bool same_run(const CalibrateInputs& in, const fs::path& run, const std::vector<std::string>& extra) {
-  std::ifstream f(run / "summary.json");
+  std::ifstream f(shear::RunDir(run).summary());
   if (!f) return false;
   const nlohmann::json s = nlohmann::json::parse(f, nullptr, false);
   std::vector<std::string> all = in.overrides;
   all.insert(all.end(), extra.begin(), extra.end());
-  return s.is_object() && fs::exists(run / "history.csv") && s.value("scene_fingerprint", "") == fingerprint_of(shear_scene_text(in.scene, all));
+  return s.is_object() && fs::exists(shear::RunDir(run).history()) && s.value("scene_fingerprint", "") == fingerprint_of(shear_scene_text(in.scene, all));
 }
 
 double relative(double value, double reference) { return reference != 0 ? value / reference - 1 : 0.0; }

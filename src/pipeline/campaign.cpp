@@ -21,6 +21,7 @@
 #include "openfoam_case/foam_permeability.hpp"
 #include "pipeline/calibrate.hpp"
 #include "pipeline/campaign_progress.hpp"
+#include "shear/run_dir.hpp"
 #include "pipeline/campaign_settings.hpp"
 #include "pipeline/headline.hpp"
 #include "pipeline/job_queue.hpp"
@@ -170,15 +171,15 @@ void shear_stage(Context& c) {
   // valid band: a rerun with other threads keeps the run it has)
   const std::string fp = fingerprint_of(shear_scene_text(c.request.scene, c.request.overrides));
   // a finished `shearperm shear` run of this very scene placed in OUT/shear/ is adopted
-  if (!c.ledger.up_to_date("shear", fp) && fs::exists(c.run / "band.json") && fs::exists(c.run / "summary.json") &&
-      read_json(c.run / "summary.json").value("scene_fingerprint", "") == fp)
+  if (!c.ledger.up_to_date("shear", fp) && fs::exists(shear::RunDir(c.run).band()) && fs::exists(shear::RunDir(c.run).summary()) &&
+      read_json(shear::RunDir(c.run).summary()).value("scene_fingerprint", "") == fp)
     c.ledger.record("shear", fp, false, 0.0);
-  stage(c, "shear", fp, {c.run / "summary.json", c.run / "band.json"}, [&] {
+  stage(c, "shear", fp, {shear::RunDir(c.run).summary(), shear::RunDir(c.run).band()}, [&] {
     // a checkpoint of this very run is continued; one of another scene is not
     const bool same_run = c.ledger.stages().contains("shear") && c.ledger.stages()["shear"].value("fingerprint", "") == fp;
     std::error_code ec;
-    if (!same_run) fs::remove(c.run / "checkpoint.bin", ec);
-    c.request.run_shear(c.run, same_run && fs::exists(c.run / "checkpoint.bin"));
+    if (!same_run) fs::remove(shear::RunDir(c.run).checkpoint(), ec);
+    c.request.run_shear(c.run, same_run && fs::exists(shear::RunDir(c.run).checkpoint()));
     return JobCounts{1, 0};
   });
 }
@@ -198,7 +199,7 @@ std::vector<Cell> read_cells(const fs::path& path) {
 
 void band_stage(Context& c) {
   stage(c, "band", fingerprint_of(c.fingerprint.at("shear") + "\ntable 1 cells v1"), {c.request.out / "cells.json"}, [&] {
-    const fs::path band_path = c.run / "band.json";
+    const fs::path band_path = shear::RunDir(c.run).band();
     const nlohmann::json band = read_json(band_path);
     if (!band.contains("unit_cells") || band["unit_cells"].empty())
       throw InputError(band_path.string(), 0, "no unit cells: " + band.value("unit_cells_error", std::string("the band was not located")),
@@ -225,7 +226,7 @@ struct Snapshot {
 };
 
 Snapshot read_snapshot(const fs::path& run, double strain) {
-  const fs::path path = run / "snapshots" / ("strain_" + strain_label(strain) + ".csv");
+  const fs::path path = shear::RunDir(run).snapshot(strain);
   if (!fs::exists(path)) throw InputError(path.string(), 0, "no snapshot at this campaign strain", "shear further or choose [campaign] strains among the snapshots");
   const CsvTable t = read_csv_table(path);
   Snapshot s;
@@ -605,7 +606,7 @@ CalibrateInputs calibrate_inputs(const Context& c, const std::vector<Cell>& cell
   if (with_grains) {
     Snapshot snap = read_snapshot(c.run, s.strains.back());
     in.spheres = std::move(snap.spheres), in.periodic_cell = snap.box;
-    const nlohmann::json summary = read_json(c.run / "summary.json");
+    const nlohmann::json summary = read_json(shear::RunDir(c.run).summary());
     in.scene_safety = summary.at("dt").get<double>() / summary.at("critical_step").get<double>();
   }
   return in;
@@ -642,8 +643,8 @@ void results_stage(Context& c, const std::vector<Cell>& cells) {
   for (const auto& [name, fp] : c.fingerprint) text += name + " " + fp + "\n";
   stage(c, "results", fingerprint_of(text + "results v3"), {c.request.out / "results.json"}, [&] {
     CampaignData d;
-    d.summary = read_json(c.run / "summary.json");
-    d.band = read_json(c.run / "band.json");
+    d.summary = read_json(shear::RunDir(c.run).summary());
+    d.band = read_json(shear::RunDir(c.run).band());
     d.kc = read_json(c.request.out / "kc.json");
     d.strains = c.settings.strains;
     for (const Cell& cell : cells) d.zones.push_back(cell.zone);

@@ -3,11 +3,9 @@
 #include <algorithm>
 #include <cstdio>
 
-#include <unistd.h>
-
 namespace shearperm::pipeline {
 
-CampaignProgress::CampaignProgress(bool on) : on_(on), tty_(::isatty(STDERR_FILENO) == 1), start_(Clock::now()), last_print_(start_) {}
+CampaignProgress::CampaignProgress(bool on) : line_(on), start_(Clock::now()) {}
 
 void CampaignProgress::plan(const std::map<std::string, double>& stage_work) {
   planned_ = stage_work;
@@ -37,17 +35,14 @@ void CampaignProgress::end_stage(const std::string& stage, bool computed) {
   if (computed) computed_ += rest;
   if (stage_ != stage) jobs_ = jobs_done_ = 0;  // a stage without jobs
   stage_ = stage;
-  print(!tty_ && computed);
+  print(computed);
 }
 
 double CampaignProgress::fraction_done() const { return total_ > 0 ? std::min(1.0, done_ / total_) : 0.0; }
 
 void CampaignProgress::print(bool force) {
-  if (!on_ || total_ <= 0) return;
-  const auto now = Clock::now();
-  if (!tty_ && !force && now - last_print_ < std::chrono::seconds(30)) return;
-  last_print_ = now;
-  const double elapsed = std::chrono::duration<double>(now - start_).count();
+  if (!line_.on() || total_ <= 0) return;
+  const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
   const double rate = elapsed > 0 ? computed_ / elapsed : 0.0;  // estimated work per wall second
   const double left = std::max(0.0, total_ - done_);
   const double f = fraction_done();
@@ -57,12 +52,12 @@ void CampaignProgress::print(bool force) {
   bar.resize(kWidth, '.');
   char eta[32] = "ETA --";
   if (rate > 0) std::snprintf(eta, sizeof eta, "ETA %.0f s", left / rate);
-  const bool finished = left <= 0;
   char jobs[48] = "";
   if (jobs_ > 0) std::snprintf(jobs, sizeof jobs, " %zu/%zu", jobs_done_, jobs_);
-  std::fprintf(stderr, "%sreproduce [%s] %3.0f%%  %s%s  %.0f s  %s%s", tty_ ? "\r" : "", bar.c_str(), 100.0 * f, stage_.c_str(), jobs, elapsed, eta,
-               tty_ && !finished ? "      " : "\n");
-  std::fflush(stderr);
+  char line[256];
+  std::snprintf(line, sizeof line, "reproduce [%s] %3.0f%%  %s%s  %.0f s  %s", bar.c_str(), 100.0 * f, stage_.c_str(), jobs, elapsed, eta);
+  line_.show(line, force);
+  if (left <= 0) line_.done();
 }
 
 }  // namespace shearperm::pipeline

@@ -3,12 +3,14 @@
 // work is estimated up front in seconds of one core (plan), finished jobs add theirs, reused and
 // skipped work counts as done at once; the ETA is the remaining work over the rate of the work
 // this run computed itself, so a resumed campaign's bar starts where the last one stopped and its
-// ETA is not flattered by the reuse. On a terminal the line is redrawn; otherwise a line is printed
-// at most every 30 s and at each stage's end.
+// ETA is not flattered by the reuse. Printed through core/progress.hpp: on a terminal the line is
+// redrawn; otherwise a line at most every 30 s and at each computed stage's end.
 #include <chrono>
 #include <cstddef>
 #include <map>
 #include <string>
+
+#include "core/progress.hpp"
 
 namespace shearperm::pipeline {
 
@@ -33,12 +35,12 @@ private:
   using Clock = std::chrono::steady_clock;
   void print(bool force);
 
-  bool on_, tty_;
+  Progress line_;
   std::map<std::string, double> planned_, counted_;
   double total_ = 0, done_ = 0, computed_ = 0;
   std::string stage_;
   std::size_t jobs_ = 0, jobs_done_ = 0;
-  Clock::time_point start_, last_print_;
+  Clock::time_point start_;
 };
 
 }  // namespace shearperm::pipeline

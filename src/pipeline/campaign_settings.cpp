@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "dem/scene_toml.hpp"
+#include "dem/shear_scene.hpp"
 
 namespace shearperm::pipeline {
 namespace {
@@ -154,11 +155,7 @@ CampaignSettings load_campaign_settings(const std::filesystem::path& scene, cons
 }
 
 std::string shear_scene_text(const std::filesystem::path& scene, const std::vector<std::string>& overrides) {
-  toml::table root = dem::scene_toml::parse_with_overrides(scene, overrides);
-  root.erase("campaign");
-  std::ostringstream out;
-  out << toml::toml_formatter(root, toml::format_flags::none);
-  return out.str();
+  return dem::shear_scene_text(scene, overrides);  // the shear's own (src/dem), so that src/shear needs no pipeline
 }
 
 }  // namespace shearperm::pipeline

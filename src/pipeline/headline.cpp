@@ -5,6 +5,7 @@
 #include <fstream>
 #include <limits>
 
+#include "core/paper.hpp"
 #include "core/parse.hpp"
 
 namespace shearperm::pipeline {
@@ -16,29 +17,30 @@ namespace {
 /// "Shear test"): friction angles ±3°, porosities ±0.01-0.02.
 struct Tolerance {
   const char* name;
-  double paper, low, high;
+  const char* paper;  // its entry in the paper's table (core/paper.hpp)
+  double low, high;
   const char* what;
 };
 const Tolerance kTable[] = {
-    {"peak_friction_angle_deg", 33.6, 30.6, 36.6, "peak friction angle (±3°)"},
-    {"peak_strain", 0.044, 0.02, 0.07, "strain at the peak"},
-    {"residual_friction_angle_deg", 22.2, 19.2, 25.2, "residual friction angle (±3°)"},
-    {"compacted_porosity", 0.337, 0.327, 0.347, "porosity after compaction (the paper's ±0.01)"},
-    {"compacted_coordination", 5.52, 5.02, 6.02, "coordination after compaction (±0.5)"},
-    {"band_thickness_d50", 14.5, 13.0, 16.0, "band thickness in D50 (the paper's 13-16)"},
-    {"porosity_band_cells", 0.40, 0.38, 0.42, "mean porosity of the three band cells at the last strain (±0.02)"},
-    {"porosity_host_cells", 0.342, 0.322, 0.362, "mean porosity of the three host cells at the last strain (±0.02)"},
-    {"k_band_over_host_y", 2.25, 2.0, 2.5, "mean k_y of the band cells over the host cells' at the last strain (the paper's 2-2.5)"},
-    {"kc_k0_darcy", 5231, 5122, 5340, "Kozeny-Carman k0 along y in darcy (the paper's 95% bounds)"},
-    {"kc_r2", 0.939, 0.9, 1.0, "R² of the Kozeny-Carman fit along y"},
-    {"kc_d_mm", 0.964, 0.9, 1.03, "grain diameter √(180 k0) in mm"},
+    {"peak_friction_angle_deg", "peak_friction_angle_deg", 30.6, 36.6, "peak friction angle (±3°)"},
+    {"peak_strain", "peak_strain", 0.02, 0.07, "strain at the peak"},
+    {"residual_friction_angle_deg", "residual_friction_angle_deg", 19.2, 25.2, "residual friction angle (±3°)"},
+    {"compacted_porosity", "compacted_porosity", 0.327, 0.347, "porosity after compaction (the paper's ±0.01)"},
+    {"compacted_coordination", "compacted_coordination", 5.02, 6.02, "coordination after compaction (±0.5)"},
+    {"band_thickness_d50", "band_thickness_d50", 13.0, 16.0, "band thickness in D50 (the paper's 13-16)"},
+    {"porosity_band_cells", "porosity_band", 0.38, 0.42, "mean porosity of the three band cells at the last strain (±0.02)"},
+    {"porosity_host_cells", "porosity_host", 0.322, 0.362, "mean porosity of the three host cells at the last strain (±0.02)"},
+    {"k_band_over_host_y", "k_band_over_host_y", 2.0, 2.5, "mean k_y of the band cells over the host cells' at the last strain (the paper's 2-2.5)"},
+    {"kc_k0_darcy", "kc_k0_darcy", 5122, 5340, "Kozeny-Carman k0 along y in darcy (the paper's 95% bounds)"},
+    {"kc_r2", "kc_r2", 0.9, 1.0, "R² of the Kozeny-Carman fit along y"},
+    {"kc_d_mm", "kc_d_mm", 0.9, 1.03, "grain diameter √(180 k0) in mm"},
     // read off the paper's text on Fig. 12 ("from around -500 to -250"; S/V "11.5 to 12" in the
     // host, "12.5 to 10" mm^-1 in the band): ±100 and ±1 mm^-1, the precision of "around"
-    {"euler_26_min", -500, -600, -400, "lowest Euler number of any cell and strain (the paper's 'around -500')"},
-    {"euler_26_max", -250, -350, -150, "highest Euler number of any cell and strain (the paper's 'around -250')"},
-    {"surface_to_pore_volume_min", 10e3, 9e3, 11e3, "lowest surface / pore volume in 1/m (the paper's ~10 mm^-1 in the band)"},
-    {"surface_to_pore_volume_max", 12.5e3, 11.5e3, 13.5e3, "highest surface / pore volume in 1/m (the paper's ~12.5 mm^-1)"},
-    {"mean_anisotropy_ky_over_kx", 1.0, 0.8, 1.2, "mean k_y / k_x of the cells at the last strain (the paper: under 20% either way)"},
+    {"euler_26_min", "euler_26_min", -600, -400, "lowest Euler number of any cell and strain (the paper's 'around -500')"},
+    {"euler_26_max", "euler_26_max", -350, -150, "highest Euler number of any cell and strain (the paper's 'around -250')"},
+    {"surface_to_pore_volume_min", "surface_to_pore_volume_min", 9e3, 11e3, "lowest surface / pore volume in 1/m (the paper's ~10 mm^-1 in the band)"},
+    {"surface_to_pore_volume_max", "surface_to_pore_volume_max", 11.5e3, 13.5e3, "highest surface / pore volume in 1/m (the paper's ~12.5 mm^-1)"},
+    {"mean_anisotropy_ky_over_kx", "mean_anisotropy_ky_over_kx", 0.8, 1.2, "mean k_y / k_x of the cells at the last strain (the paper: under 20% either way)"},
 };
 
 double mean_of(const std::vector<double>& v) {
@@ -60,7 +62,7 @@ nlohmann::json entry(const std::string& name, double value) {
   for (const Tolerance& t : kTable)
     if (name == t.name) {
       const nlohmann::json within = std::isfinite(value) ? nlohmann::json(value >= t.low && value <= t.high) : nlohmann::json(nullptr);
-      return {{"name", name}, {"value", std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(nullptr)}, {"paper", t.paper}, {"low", t.low},
+      return {{"name", name}, {"value", std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(nullptr)}, {"paper", paper::value(t.paper)}, {"low", t.low},
               {"high", t.high}, {"within", within}, {"what", t.what}};
     }
   return {{"name", name}, {"value", std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(nullptr)}, {"paper", nullptr}, {"within", nullptr}};

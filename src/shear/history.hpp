@@ -1,20 +1,19 @@
 #pragma once
-// What `shearperm shear` measures and writes: the history row (Eq. 3 over the grains between the
-// platens, porosity, coordination, sliding, energies) and the snapshots (particles CSV with
-// cumulative rotations, .vtp for ParaView, contacts CSV).
-#include <filesystem>
+// What the shear records in history.csv: per row the means over its interval of Eq. 3 over the
+// grains between the platens (micro::sample_stress), porosity, coordination, sliding, and the
+// platen's stresses; the energies at the row's step.
 #include <string>
 
 #include <Eigen/Core>
 
 #include "dem/simple_shear.hpp"
 
-namespace shearperm::app {
+namespace shearperm::shear {
 
 struct ShearMeasures {
   Eigen::Matrix3d stress = Eigen::Matrix3d::Zero();  // Eq. 3 over V_Ω = A H, compression positive, Pa
   double mean_stress = 0;
-  double stress_ratio = 0;     // -σ_xy/σ_yy: σ_xy < 0 (compression positive) resists the +x motion of the top
+  double stress_ratio = 0;     // -σ_xy/σ_yy
   double porosity = 0;         // 1 - solid volume between the platens' inner faces / A H (exact caps)
   double coordination = 0;     // contacts per free grain (a grain-platen contact counts once)
   double sliding_fraction = 0; // of the touching contacts
@@ -39,9 +38,4 @@ struct IntervalMean {
 std::string history_header();
 std::string history_row(const dem::SimpleShear& shear, IntervalMean& interval, double wall_s);
 
-/// RUN/snapshots/strain_S.csv, strain_S.vtp and contacts_S.csv (S with three decimals), written
-/// atomically. `d50` goes into the metadata for the micro stage.
-void write_snapshot(const std::filesystem::path& run_dir, const dem::SimpleShear& shear, double label_strain, double d50);
-std::filesystem::path snapshot_path(const std::filesystem::path& run_dir, const std::string& kind, double strain, const std::string& ext);
-
-}  // namespace shearperm::app
+}  // namespace shearperm::shear

@@ -1,0 +1,43 @@
+// scene.json: every setting the run uses, resolved (defaults, --set, derived rates, the time step).
+#include <omp.h>
+
+#include "shear/phases.hpp"
+
+namespace shearperm::shear {
+namespace {
+
+const char* name_of(dem::TangentialModel m) { return m == dem::TangentialModel::mindlin ? "mindlin" : "thornton-randall"; }
+
+}  // namespace
+
+nlohmann::json resolved_scene(const dem::ShearScene& sc, const std::vector<std::string>& overrides, double dt) {
+  const dem::Material& m = sc.material;
+  const dem::CompactionSettings& c = sc.compaction;
+  const dem::ShearSettings& sh = sc.shear;
+  const dem::Settings& st = sc.settings;
+  const char* components = st.damping.normal && st.damping.tangential ? "normal+tangential" : st.damping.normal ? "normal" : st.damping.tangential ? "tangential" : "none";
+  return {{"scene", sc.source},
+          {"overrides", overrides},
+          {"threads", omp_get_max_threads()},
+          {"material", {{"name", m.name}, {"shear_modulus", m.shear_modulus}, {"young", 2 * m.shear_modulus * (1 + m.poisson)}, {"poisson", m.poisson},
+                        {"density", m.density}, {"friction", m.friction}, {"damping", m.damping}}},
+          {"packing", {{"d50", sc.psd.d50}, {"d10", sc.psd.quantile_by_volume(0.1)}, {"sigma_ln", sc.psd.sigma_ln}, {"size", {sc.size[0], sc.size[1], sc.size[2]}},
+                       {"sparse_solid_fraction", sc.sparse_solid_fraction}, {"seed", sc.seed}}},
+          {"compaction", {{"mean_stress", c.target_mean_stress}, {"gas_rate", c.gas_rate}, {"quasi_static_from", c.quasi_static_from},
+                          {"inertial_number", sc.compaction_inertial_number}, {"quasi_static_rate", c.quasi_static_rate}, {"gain", c.gain},
+                          {"max_unbalanced", c.max_unbalanced}, {"max_kinetic_to_elastic", c.max_kinetic_to_elastic},
+                          {"stress_tolerance", c.stress_tolerance}, {"measure_every", c.measure_every}, {"max_steps", c.max_steps},
+                          {"hold_steps", c.hold_steps}, {"fire_max_step", c.fire_max_step},
+                          {"relax", dem::CompactionSettings::name(c.relax)},
+                          {"relax_gain", c.relax_gain}, {"early_restrain", c.early_restrain},
+                          {"drift_limit", c.drift_limit}, {"aim_fraction", c.aim_fraction}}},
+          {"shear", {{"vertical_stress", sh.vertical_stress}, {"inertial_number", sc.inertial_number}, {"shear_rate", sh.shear_rate},
+                     {"strain", sc.final_strain}, {"platen_thickness", sh.platen_thickness}, {"snapshot_every", sc.snapshot_every},
+                     {"ramp_strain", sh.ramp_strain}, {"servo_gain", sh.servo_gain}, {"integral_fraction", sh.integral_fraction},
+                     {"stiffness_every", sh.stiffness_every}, {"settle_tolerance", sc.settle_tolerance}, {"settle_hold", sc.settle_hold}}},
+          {"run", {{"dt", dt}, {"safety", st.safety}, {"tangential", name_of(st.tangential)}, {"damping_components", components},
+                   {"damping_mass", st.damping_mass == dem::DampingMass::reduced ? "reduced" : "lighter"}, {"mass_damping", st.mass_damping},
+                   {"skin", st.skin}}}};
+}
+
+}  // namespace shearperm::shear
