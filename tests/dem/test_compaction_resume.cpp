@@ -15,12 +15,12 @@ using namespace shearperm::dem;
 
 namespace {
 
-struct Setup {
+struct Case {
   Particles sparse;
   PeriodicBox cell = PeriodicBox::periodic_cube(6e-3);
   Material material{"quartz", 29e9, 0.15, 2650, 0.0, 0.12};  // frictionless, the paper's damping
   CompactionSettings settings;
-  explicit Setup(CompactionSettings::Relax relax) {
+  explicit Case(CompactionSettings::Relax relax) {
     sparse = sparse_random_packing(LogNormalPsd::from_d10(0.8e-3, 0.6e-3), cell, 0.2, 0, 2650, 5);
     settings.relax = relax;
     settings.max_unbalanced = 1e-2, settings.max_kinetic_to_elastic = 1e-4, settings.hold_steps = 200;  // a short test
@@ -46,7 +46,7 @@ void expect_same_grains(const World& a, const World& b) {
 class CompactionResume : public ::testing::TestWithParam<CompactionSettings::Relax> {};
 
 TEST_P(CompactionResume, ContinuesBitForBitFromACheckpoint) {
-  const Setup s(GetParam());
+  const Case s(GetParam());
   World reference = s.world();
   const CompactionResult full = compact_isotropic(reference, s.settings);
   ASSERT_TRUE(full.reached);
@@ -79,8 +79,8 @@ TEST_P(CompactionResume, ContinuesBitForBitFromACheckpoint) {
   }
 }
 
-TEST(CompactionResume, RefusesATruncatedCheckpoint) {
-  const Setup s(CompactionSettings::Relax::restrain);
+TEST(CompactionCheckpoint, RefusesATruncatedOne) {
+  const Case s(CompactionSettings::Relax::restrain);
   World w = s.world();
   IsotropicCompaction c(w, s.settings);
   std::stringstream saved;

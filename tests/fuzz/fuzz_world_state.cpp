@@ -1,5 +1,5 @@
 // libFuzzer: the DEM state inside `dem` and `shear` checkpoints (World::load), past the header that
-// checkpoint_file.cpp checks (magic and fingerprint). The app reports its std::runtime_error as bad
+// src/shear/checkpoint.cpp checks (magic and fingerprint). The app reports its std::runtime_error as bad
 // input; the fuzzer looks for crashes, sanitizer reports, hangs and huge allocations.
 #include <sstream>
 
