@@ -94,21 +94,6 @@ Subcommand add_reproduce(CLI::App& root, const GlobalOptions& global) {
     pipeline::CampaignRequest r;
     r.scene = o->scene, r.out = o->out, r.overrides = o->overrides, r.from = o->from, r.only = o->only, r.quiet = global.quiet;
     r.dry_run = o->dry_run, r.code = salted_code();
-    r.run_shear = [o, &global](const std::filesystem::path& run_dir, bool resume) {
-      ShearOptions s;
-      s.scene = o->scene, s.output = run_dir.string(), s.resume = resume;
-      for (const std::string& set : o->overrides)  // campaign settings are not the shear run's (nor its checkpoint's)
-        if (set.rfind("campaign.", 0) != 0) s.overrides.push_back(set);
-      run_shear(s, global.quiet);
-    };
-    r.run_short_shear = [o](const std::filesystem::path& run_dir, const std::vector<std::string>& extra) {
-      ShearOptions s;
-      s.scene = o->scene, s.output = run_dir.string();
-      for (const std::string& set : o->overrides)
-        if (set.rfind("campaign.", 0) != 0) s.overrides.push_back(set);
-      s.overrides.insert(s.overrides.end(), extra.begin(), extra.end());
-      run_shear(s, true);
-    };
     r.run_report = [&global](const std::filesystem::path& out) { make_report(out, global.quiet); };
     r.report_fingerprint = report_generator_fingerprint();
     r.provenance = provenance(o->scene);

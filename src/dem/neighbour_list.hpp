@@ -44,6 +44,10 @@ class NeighbourList {
   bool needs_rebuild(const std::vector<Vec3>& position, const shearperm::PeriodicBox& box, bool parallel) const;
   /// The cell has stretched by `factor` per axis (built_at was mapped with it by the caller).
   void stretched(const Vec3& factor) { built_stretch_ = built_stretch_.cwiseProduct(factor); }
+  /// The cell's stretch per axis since the last build (the rebuild test reads it; a checkpoint
+  /// keeps it, as a compaction strains the cell between builds).
+  const Vec3& stretch_since_build() const { return built_stretch_; }
+  void restore_stretch(const Vec3& stretch) { built_stretch_ = stretch; }
 
   double skin() const { return skin_; }
   double r_max() const { return r_max_; }

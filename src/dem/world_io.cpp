@@ -90,6 +90,7 @@ void World::save(std::ostream& os) const {
   o.pod(static_cast<std::uint64_t>(list.finished.size()));
   for (const auto& [key, r] : list.finished) o.pod(r);
   o.pod(energy_);
+  o.vec(list.stretch_since_build());  // the cell's stretch since the list build (a compaction strains the cell): the rebuild test reads it
   if (!os) throw std::runtime_error("cannot write the checkpoint");
 }
 
@@ -133,6 +134,9 @@ void World::load(std::istream& is) {
     list.finished[{r.i, r.j}] = r;
   }
   in.pod(energy_);
+  Vec3 stretch = Vec3::Ones();
+  in.vec(stretch);
+  neighbours_.restore_stretch(stretch);
   check_loaded_indices();
   // what the force evaluation that made the saved forces summed
   forces_.recompute_affine_virial(p_, neighbours_, split_, box_, parallel());

@@ -57,8 +57,6 @@ struct CalibrateInputs {
   std::filesystem::path dem_dir;       // the short shears' run folders go here
   std::filesystem::path scene;         // the shear scene and its overrides: a short shear already in
   std::vector<std::string> overrides;  // dem_dir of the same scene is adopted, not rerun
-  /// Runs the scene's shear with these extra overrides into `run_dir` (summary.json, history.csv).
-  std::function<void(const std::filesystem::path& run_dir, const std::vector<std::string>& overrides)> run_shear;
 };
 
 struct CalibrateJob {

@@ -42,12 +42,6 @@ struct CampaignRequest {
   /// The code's unit hashes (core/code_version.hpp); empty: this binary's own. A test stands in
   /// for an upgraded binary by changing one.
   std::map<std::string, std::string> code;
-  /// Runs the shear test of `scene` with `overrides` into `run_dir`, continuing from its checkpoint
-  /// when `resume` (it writes summary.json, band.json and the snapshots last).
-  std::function<void(const std::filesystem::path& run_dir, bool resume)> run_shear;
-  /// Runs the scene's shear with `extra` overrides after the request's into `run_dir`, quietly and
-  /// from the start: the calibrate stage's short shears (none: that study is left out).
-  std::function<void(const std::filesystem::path& run_dir, const std::vector<std::string>& extra)> run_short_shear;
   /// Makes OUT/report/ from OUT/'s files (the app runs report/generate.py); none: no report stage.
   std::function<void(const std::filesystem::path& out)> run_report;
   std::string report_fingerprint;  // of the report generator: a changed one remakes the report

@@ -1,4 +1,5 @@
 // libFuzzer: the DEM state inside `dem` and `shear` checkpoints (World::load), past the header that
+// src/shear/checkpoint.cpp checks (magic and fingerprint).
 // The body, its rejection rule and its oracles: fuzz_targets.hpp (shared with test_fuzz_oracles).
 #include "fuzz_targets.hpp"
 

@@ -19,12 +19,9 @@ CalibrateInputs calibrate_inputs(const Context& c, bool with_grains) {
   in.lbm.max_steps = s.max_steps, in.lbm.axis = s.axes.front();
   const std::vector<Cell> pair = rev_cells(c.cells());
   if (!pair.empty()) in.cell_box = cell_box(pair.front());
-  if (!c.request.run_short_shear) in.settings.safeties.clear();
   in.dem_dir = c.request.out / "jobs" / "calibrate" / "dem_runs";
-  in.run_shear = c.request.run_short_shear;
   in.scene = c.request.scene;
-  for (const std::string& o : c.request.overrides)
-    if (o.rfind("campaign.", 0) != 0) in.overrides.push_back(o);
+  in.overrides = shear_overrides(c.request.overrides);
   if (with_grains) {
     Snapshot snap = read_snapshot(c.run, s.strains.back());
     in.spheres = std::move(snap.spheres), in.periodic_cell = snap.box;

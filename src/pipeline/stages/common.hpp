@@ -165,6 +165,8 @@ Stage calibrate_stage();
 Stage results_stage();
 Stage report_stage();
 
+/// The --set overrides that are the shear's (the campaign.* ones left out).
+std::vector<std::string> shear_overrides(const std::vector<std::string>& overrides);
 /// The LBM settings every solve of the campaign reads (perm, rev, block, calibrate).
 const std::vector<std::string>& lbm_parameters();
 /// True when OUT/shear/ holds a finished run of this scene and shear code that the ledger does not

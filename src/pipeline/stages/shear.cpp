@@ -4,6 +4,8 @@
 #include <fmt/format.h>
 
 #include "pipeline/stages/common.hpp"
+#include "shear/experiment.hpp"
+#include "shear/run_dir.hpp"
 
 namespace shearperm::pipeline {
 
@@ -13,8 +15,9 @@ namespace {
 
 /// True when RUN/summary.json was written by a run of this scene text under this shear code.
 bool is_this_run(const Context& c, const StageBasis& basis) {
-  if (!fs::exists(c.run / "band.json") || !fs::exists(c.run / "summary.json")) return false;
-  const nlohmann::json summary = read_json(c.run / "summary.json");
+  const shear::RunDir run(c.run);
+  if (!fs::exists(run.band()) || !fs::exists(run.summary())) return false;
+  const nlohmann::json summary = read_json(run.summary());
   if (summary.value("scene_fingerprint", "") != fingerprint_of(basis.parameters.at("scene"))) return false;
   if (!summary.contains("code") || !summary["code"].is_object()) return false;  // a run of an older shearperm: its code is not known
   for (const auto& [unit, hash] : basis.code)
@@ -24,14 +27,24 @@ bool is_this_run(const Context& c, const StageBasis& basis) {
 
 }  // namespace
 
+std::vector<std::string> shear_overrides(const std::vector<std::string>& overrides) {
+  std::vector<std::string> out;
+  for (const std::string& o : overrides)  // campaign settings are not the shear run's (nor its checkpoint's)
+    if (o.rfind("campaign.", 0) != 0) out.push_back(o);
+  return out;
+}
+
 Stage shear_stage() {
-  StageDecl d{"shear", {}, {"scene"}, {"core", "dem", "micro", "shear", "particles_io", "stages/shear"}, {"shear/summary.json", "shear/band.json"}};
+  std::vector<std::string> code = shear::code_units();
+  code.push_back("stages/shear");
+  StageDecl d{"shear", {}, {"scene"}, code, {"shear/summary.json", "shear/band.json"}};
   return {d, [](Context& c) {
             // a checkpoint of this very run is continued; one of another scene or code is not
-            const bool same_run = c.stopped_before;
+            const shear::RunDir run(c.run);
             std::error_code ec;
-            if (!same_run) fs::remove(c.run / "checkpoint.bin", ec);
-            c.request.run_shear(c.run, same_run && fs::exists(c.run / "checkpoint.bin"));
+            if (!c.stopped_before) fs::remove(run.checkpoint(), ec), fs::remove(run.compaction_checkpoint(), ec);
+            const bool resume = c.stopped_before && (fs::exists(run.checkpoint()) || fs::exists(run.compaction_checkpoint()) || fs::exists(run.compaction()));
+            shear::run_experiment({c.request.scene, shear_overrides(c.request.overrides), c.run, resume, c.request.quiet, false});
             return JobCounts{1, 0};
           }};
 }
