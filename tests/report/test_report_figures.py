@@ -312,14 +312,19 @@ TYPED = ["33.6", "4.4%", "22.2", "0.337", "5.52", "13–16", "0.40", "0.342", "2
 moved = work / "paper_values"
 shutil.copytree(fixture, moved)
 doc = json.loads((moved / "results.json").read_text())
-for e in doc["headline"]:  # every paper value replaced by one no caption types: 7.77 times a power of ten
+# the two ranges (their ends must differ whatever the fixture holds); every other paper value
+# replaced by one no caption types: 7.77 times a power of ten
+RANGES = {"euler_26_min": -7.77, "euler_26_max": -3.33, "surface_to_pore_volume_min": 3.33e3, "surface_to_pore_volume_max": 7.77e3}
+for e in doc["headline"]:
+    if e["name"] in RANGES:
+        v = RANGES[e["name"]]
+        e.update(paper=v, low=v - abs(v) / 10, high=v + abs(v) / 10)
+        continue
     for k in ("paper", "low", "high"):
         if e.get(k) is not None:
             e[k] = float(f"{7.77 * 10 ** math.floor(math.log10(abs(e[k]))) * (1 if e[k] > 0 else -1):.3g}")
         elif k == "paper":  # an entry the fixture's results.json has no paper value for
-            lowest = e["name"].endswith("_min")
-            v = {"euler": -7.77 if lowest else -3.33, "surface": 3.33e3 if lowest else 7.77e3}.get(e["name"].split("_")[0], 7.77)
-            e.update(paper=v, low=v - abs(v) / 10, high=v + abs(v) / 10)
+            e.update(paper=7.77, low=7.0, high=8.5)
 doc["closest_average_to_fem"]["paper"] = "harmonic"
 (moved / "results.json").write_text(json.dumps(doc))
 summary = json.loads((moved / "shear/summary.json").read_text())
