@@ -1,9 +1,12 @@
 """The simple shear test of `shearperm shear` against YADE 2023.02a on the same compacted assembly:
-tests/shear/small.toml (~2,200 grains) with run.tangential = "mindlin" (YADE's tangential law) and
-shear.strain = 0.06, then yade_scripts/crosscheck.py (which runs yade_scripts/simple_shear.py on
-RUN/packing.csv with RUN/scene.json: the same platens, servo, dt, rate, damping C = beta sqrt(m* k_n)
-on both components). Bounds: peak and residual stress ratio within 5%, porosity within 0.005 at
-each 1% strain. The compaction is run with faster settings than small.toml's (as
+tests/shear/small.toml (2,197 grains: summary.json's "grains" and RUN/packing.csv) with
+run.tangential = "mindlin" (YADE's tangential law) and shear.strain = 0.06, then
+yade_scripts/crosscheck.py (which runs yade_scripts/simple_shear.py on RUN/packing.csv with
+RUN/scene.json: the same platens, servo, dt, rate, damping C = beta sqrt(m* k_n) on both
+components). Bounds, ~3x the measured YADE - shearperm (2026-12-20, this test's run): peak stress
+ratio within 1.5% (relative; measured +0.55%), residual within 1.5% (-0.46%), initial shear
+stiffness within 3% (+0.92%), porosity within 1.5e-3 at each 1% strain (measured 4.7e-4 at 6%,
+<= 3.7e-5 up to 5%). crosscheck.py's own looser bounds (5%, 0.005) are printed, not used. The compaction is run with faster settings than small.toml's (as
 tests/yade/compaction.toml: gas 400/s, I = 4e-3, kinetic/elastic 1e-4) to keep the test within
 5 minutes: only its packing matters here, and both codes shear the same one.
 Run by ctest with the shearperm binary as argument (label crosscheck); exits 77 (skipped) when
@@ -44,10 +47,19 @@ for k in ("initial_shear_stiffness_Pa", "peak_stress_ratio", "peak_strain", "res
           "final_volumetric_strain", "coordination", "sliding_fraction", "shear_loop_s", "particle_steps_per_s"):
     print(f"{k}: shearperm {ours[k]}, YADE {theirs[k]}")
 print("porosity YADE - shearperm at each 1%: " + ", ".join(f"{k}: {v:+.5f}" for k, v in sorted(agree["porosity_diff_every_1pct"].items())))
-print(f"peak ratio {agree['peak_stress_ratio_rel']:+.2%}, residual ratio {agree['residual_stress_ratio_rel']:+.2%} (bounds 5%)")
-bounds = rep["bounds"]
-if not isinstance(bounds, dict) or not bounds.get("all"):
-    print(f"bounds: {bounds}")
+# ~3x the measured differences (see the docstring); crosscheck.py's 5% / 0.005 were 9x and 10x them
+BOUNDS = {"peak_stress_ratio_rel": 0.015, "residual_stress_ratio_rel": 0.015, "initial_shear_stiffness_rel": 0.03, "porosity_max_abs_diff": 1.5e-3}
+failures = []
+if len(agree["porosity_diff_every_1pct"]) < 7:
+    failures.append(f"porosity compared at {sorted(agree['porosity_diff_every_1pct'])} only, not every 1% to 6%")
+for key, bound in BOUNDS.items():
+    value = agree[key]
+    print(f"{key}: {value:+.3e} (bound {bound:g})" if value is not None else f"{key}: missing")
+    if value is None or not abs(value) <= bound:
+        failures.append(f"{key} = {value} beyond {bound}")
+print(f"crosscheck.py's bounds: {rep['bounds']}")
+if failures:
+    print("\n".join(failures))
     sys.exit(1)
 shutil.rmtree(work, ignore_errors=True)
 print("shearperm's simple shear (Mindlin) agrees with YADE's within the bounds")
