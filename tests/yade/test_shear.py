@@ -14,6 +14,7 @@ yade is not on PATH."""
 import json
 import os
 import shutil
+import signal
 import subprocess
 import sys
 import time
@@ -35,10 +36,18 @@ print(f"shearperm shear (compaction + shear to 6%): {time.time() - t0:.1f} s")
 
 t0 = time.time()
 report_path = os.path.join(work, "crosscheck.json")
-res = subprocess.run([sys.executable, os.path.join(root, "yade_scripts", "crosscheck.py"), run, "-o", report_path], capture_output=True,
-                     text=True, timeout=900)
-if res.returncode != 0 or not os.path.exists(report_path):
-    raise SystemExit("crosscheck.py failed: " + (res.stdout + res.stderr)[-3000:])
+# in a session of its own: on a timeout the whole group goes, not only crosscheck.py (its yade child
+# ran on, orphaned, for 16 minutes after a timeout on a loaded machine)
+proc = subprocess.Popen([sys.executable, os.path.join(root, "yade_scripts", "crosscheck.py"), run, "-o", report_path], stdout=subprocess.PIPE,
+                        stderr=subprocess.STDOUT, text=True, start_new_session=True)
+try:
+    output, _ = proc.communicate(timeout=900)
+except subprocess.TimeoutExpired:
+    os.killpg(proc.pid, signal.SIGKILL)
+    proc.communicate()
+    raise SystemExit(f"crosscheck.py (YADE's shear) ran past 900 s and was killed with its children; work directory {work}")
+if proc.returncode != 0 or not os.path.exists(report_path):
+    raise SystemExit("crosscheck.py failed: " + output[-3000:])
 print(f"crosscheck.py (YADE shear to 6%): {time.time() - t0:.1f} s")
 with open(report_path) as f:
     rep = json.load(f)
