@@ -32,6 +32,9 @@ import time
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "cli"))
 from cli_checks import one_line_failure  # noqa: E402
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from campaign_checks import headline_problems  # noqa: E402
+
 binary = sys.argv[1]
 scene = os.path.join(os.path.dirname(os.path.abspath(__file__)), "tiny.toml")
 work = tempfile.mkdtemp(prefix="shearperm-reproduce-")
@@ -89,52 +92,8 @@ with open(os.path.join(out, "cells.csv")) as f:
 if len(rows) != 12 * 2 * 2 or not all(float(r["k"]) > 0 and r["converged"] == "1" for r in rows):
     failures.append(f"cells.csv: {len(rows)} rows, k > 0 and converged in {sum(float(r['k']) > 0 and r['converged'] == '1' for r in rows)}")
 
-# the headline numbers recomputed here from the files they come from (cells.csv at 9 digits, kc.json,
-# the shear's history and compaction), each equal to results.json's, and each within flag its band's
-results = {r["name"]: r for r in json.load(open(os.path.join(out, "results.json")))["headline"]}
-last = max(float(r["strain"]) for r in rows)
-at_last = [r for r in rows if float(r["strain"]) == last]
-
-
-def zone_mean(zone, column, axis="y"):
-    v = [float(r[column]) for r in at_last if r["zone"] == zone and r["axis"] == axis]
-    return sum(v) / len(v)
-
-
-kc_now = json.load(open(os.path.join(out, "kc.json")))
-history = list(csv.DictReader(l for l in open(os.path.join(out, "shear", "history.csv")) if not l.startswith("#")))
-compaction = json.load(open(os.path.join(out, "shear", "compaction.json")))
-by_cell = {}
-for r in at_last:
-    by_cell.setdefault(r["cell"], {})[r["axis"]] = float(r["k"])
-aniso = [c["y"] / c["x"] for c in by_cell.values() if c.get("x", 0) > 0 and c.get("y", 0) > 0]
-recomputed = {
-    "peak_friction_angle_deg": math.degrees(math.atan(max(float(h["stress_ratio"]) for h in history))),
-    "compacted_porosity": compaction["porosity"],
-    "porosity_band_cells": zone_mean("shear band", "porosity"),
-    "porosity_host_cells": zone_mean("host matrix", "porosity"),
-    "k_band_over_host_y": zone_mean("shear band", "k") / zone_mean("host matrix", "k"),
-    "kc_k0_darcy": kc_now["y"]["k0"] / 9.869233e-13,
-    "kc_d_mm": 1e3 * math.sqrt(180 * kc_now["y"]["k0"]),  # Carman: k0 = d² / 180
-    "euler_26_min": min(float(r["euler_26"]) for r in rows),
-    "euler_26_max": max(float(r["euler_26"]) for r in rows),
-    "surface_to_pore_volume_min": min(float(r["surface_to_pore_volume"]) for r in rows),
-    "surface_to_pore_volume_max": max(float(r["surface_to_pore_volume"]) for r in rows),
-    "mean_anisotropy_ky_over_kx": sum(aniso) / len(aniso),
-}
-for name, value in recomputed.items():
-    entry = results.get(name)
-    if entry is None or entry["value"] is None or abs(entry["value"] - value) > 1e-7 * max(1.0, abs(value)):
-        failures.append(f"headline {name}: results.json {entry and entry['value']} against {value} recomputed from the files")
-    elif entry["paper"] is not None and entry["within"] != (entry["low"] <= entry["value"] <= entry["high"]):
-        failures.append(f"headline {name}: within {entry['within']} for {entry['value']} in [{entry['low']}, {entry['high']}]")
-closest = json.load(open(os.path.join(out, "results.json")))["closest_average_to_fem"]
-with open(os.path.join(out, "upscale.csv")) as f:
-    counts = {m: 0 for m in ("arithmetic", "geometric", "harmonic")}
-    for r in csv.DictReader(f):
-        counts[r["closest_average"]] += 1
-if closest["counts"] != counts:
-    failures.append(f"closest_average_to_fem {closest['counts']} against {counts} counted in upscale.csv")
+# the headline numbers recomputed from the files they come from (campaign_checks.py)
+failures.extend(headline_problems(out))
 
 with open(os.path.join(out, "rev.csv")) as f:
     rev = list(csv.DictReader(f))
