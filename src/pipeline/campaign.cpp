@@ -178,8 +178,9 @@ void shear_stage(Context& c) {
     // a checkpoint of this very run is continued; one of another scene is not
     const bool same_run = c.ledger.stages().contains("shear") && c.ledger.stages()["shear"].value("fingerprint", "") == fp;
     std::error_code ec;
-    if (!same_run) fs::remove(shear::RunDir(c.run).checkpoint(), ec);
-    c.request.run_shear(c.run, same_run && fs::exists(shear::RunDir(c.run).checkpoint()));
+    const shear::RunDir run(c.run);
+    if (!same_run) fs::remove(run.checkpoint(), ec), fs::remove(run.compaction_checkpoint(), ec);
+    c.request.run_shear(c.run, same_run && (fs::exists(run.checkpoint()) || fs::exists(run.compaction_checkpoint())));
     return JobCounts{1, 0};
   });
 }
