@@ -6,6 +6,7 @@ import math
 import os
 
 DARCY = 9.869233e-13  # m², 1 darcy
+BLOCK_BOUND = 0.05  # |FEM / direct block solve - 1|: 0.7-1.7% measured on tests/pipeline/tiny.toml (4 strain-axis pairs), held at ~3x
 
 
 def headline_problems(out):
@@ -57,4 +58,35 @@ def headline_problems(out):
             counts[r["closest_average"]] += 1
     if closest["counts"] != counts:
         failures.append(f"closest_average_to_fem {closest['counts']} against {counts} counted in upscale.csv")
+    return failures
+
+
+def block_problems(out, rows_expected):
+    """block.csv: every direct solve converged, its FEM upscaling within BLOCK_BOUND of it and
+    strictly inside the Wiener bounds."""
+    with open(os.path.join(out, "block.csv")) as f:
+        rows = list(csv.DictReader(f))
+    if len(rows) != rows_expected or not all(r["converged"] == "1" and abs(float(r["fem_over_block"]) - 1) < BLOCK_BOUND for r in rows):
+        return [f"block.csv: FEM / block {[r['fem_over_block'] for r in rows]} (bound {BLOCK_BOUND}), converged {[r['converged'] for r in rows]}"]
+    # the FEM's k lies strictly between the harmonic and arithmetic means of a heterogeneous block
+    # (Wiener bounds: the conforming FEM minimises the dissipation over fields that include the
+    # uniform gradient, so k_fem <= arithmetic; it is above the true k, itself above harmonic)
+    inside = [float(r["k_harmonic"]) < float(r["k_fem"]) < float(r["k_arithmetic"]) for r in rows]
+    if not all(inside):
+        return [f"block.csv: k_fem not strictly between the harmonic and arithmetic means in rows {[i for i, ok in enumerate(inside) if not ok]}"]
+    return []
+
+
+def crosscheck_problems(out, has):
+    """crosschecks.json: each code of `has` ({code: present on this build and machine}) that is
+    present must have run; one that is not is printed as skipped, with the reason."""
+    xc = json.load(open(os.path.join(out, "crosschecks.json")))
+    failures = []
+    for code, present in has.items():
+        entry = xc.get(code)
+        ran_it = isinstance(entry, list) or (isinstance(entry, dict) and "cells" in entry)
+        if present and not ran_it:
+            failures.append(f"crosschecks.json: {code} is available but was not run: {entry}")
+        elif not present:
+            print(f"crosscheck {code}: SKIPPED here, {entry.get('skipped') if isinstance(entry, dict) else entry}")
     return failures

@@ -33,14 +33,13 @@ sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."
 from cli_checks import one_line_failure  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from campaign_checks import headline_problems  # noqa: E402
+from campaign_checks import block_problems, crosscheck_problems, headline_problems  # noqa: E402
 
 binary = sys.argv[1]
 scene = os.path.join(os.path.dirname(os.path.abspath(__file__)), "tiny.toml")
 work = tempfile.mkdtemp(prefix="shearperm-reproduce-")
 env = dict(os.environ, OMP_NUM_THREADS="1")
 failures = []
-BLOCK_BOUND = 0.05  # |FEM / direct block solve - 1|: 0.7-1.7% measured on this scene (4 strain-axis pairs), held at ~3x
 
 
 def run(*args, **kw):
@@ -101,11 +100,8 @@ with open(os.path.join(out, "rev.csv")) as f:
 if len(rev) != 2 * 2 * 8 or not all(abs(float(r["normalized_dissipation"]) - 1) < 1e-9 for r in rev if r["edge_fraction"] == "1"):
     failures.append(f"rev.csv: {len(rev)} rows")
 
-with open(os.path.join(out, "block.csv")) as f:
-    block_rows = list(csv.DictReader(f))
-# the direct solve of the band block, per strain and axis, beside its FEM upscaling (BLOCK_BOUND)
-if len(block_rows) != 4 or not all(r["converged"] == "1" and abs(float(r["fem_over_block"]) - 1) < BLOCK_BOUND for r in block_rows):
-    failures.append(f"block.csv: {block_rows}")
+# the direct solve of the band block, per strain and axis, beside its FEM upscaling (campaign_checks.py)
+failures.extend(block_problems(out, 4))
 
 # calibrate: every study present; the finest voxel is its own reference; the TRT stability run at
 # the campaign's tau and gradient is the campaign's own solve again (bit for bit: k_error exactly 0);
@@ -151,13 +147,7 @@ def cgal_in_build():
 has = {"openvdb": run("voxelize", probe, "--box", "0,0,0,1e-3,1e-3,1e-3", "--voxel", "0.1e-3", "--method", "openvdb", "-o", os.path.join(work, "probe.mhd")).returncode == 0,
        "cgal": cgal_in_build(),
        "openfoam": os.path.exists("/usr/share/openfoam/etc/bashrc") or bool(shutil.which("simpleFoam"))}
-for code, present in has.items():
-    entry = xc.get(code)
-    ran_it = isinstance(entry, list) or (isinstance(entry, dict) and "cells" in entry)
-    if present and not ran_it:
-        failures.append(f"crosschecks.json: {code} is available but was not run: {entry}")
-    elif not present:
-        print(f"crosscheck {code}: SKIPPED here, {entry.get('skipped') if isinstance(entry, dict) else entry}")
+failures.extend(crosscheck_problems(out, has))
 if isinstance(xc.get("openvdb"), list) and any(r["voxels_differing"] != 0 for r in xc["openvdb"]):
     failures.append(f"OpenVDB voxelizer differs: {xc['openvdb']}")
 if isinstance(xc.get("cgal"), list) and not all(0.5 < r["crofton_over_cgal"] < 1.1 for r in xc["cgal"]):
