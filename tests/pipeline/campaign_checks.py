@@ -4,6 +4,10 @@ import csv
 import json
 import math
 import os
+import shutil
+import signal
+import subprocess
+import time
 
 DARCY = 9.869233e-13  # m², 1 darcy
 BLOCK_BOUND = 0.05  # |FEM / direct block solve - 1|: 0.7-1.7% measured on tests/pipeline/tiny.toml (4 strain-axis pairs), held at ~3x
@@ -89,4 +93,40 @@ def crosscheck_problems(out, has):
             failures.append(f"crosschecks.json: {code} is available but was not run: {entry}")
         elif not present:
             print(f"crosscheck {code}: SKIPPED here, {entry.get('skipped') if isinstance(entry, dict) else entry}")
+    return failures
+
+
+def headline_values(out):
+    return {r["name"]: r["value"] for r in json.load(open(os.path.join(out, "results.json")))["headline"]}
+
+
+def kill_resume_problems(binary, scene, out, killed, env, values, perm_jobs_total=48):
+    """A copy of the finished campaign `out` rerun from perm, killed by SIGKILL once 8 perm jobs
+    are stored, then rerun: the same headline `values`, the shear not rerun, and exactly the perm
+    jobs the killed run finished reused (the others run)."""
+    failures = []
+    shutil.copytree(out, killed)
+    shutil.rmtree(os.path.join(killed, "jobs", "perm"))  # so that the files counted below are the new run's
+    proc = subprocess.Popen([binary, "--quiet", "reproduce", scene, "-o", killed, "--from", "perm"], env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    perm_jobs = os.path.join(killed, "jobs", "perm")
+    deadline = time.time() + 300
+    while time.time() < deadline and proc.poll() is None and (not os.path.isdir(perm_jobs) or len(os.listdir(perm_jobs)) < 8):
+        time.sleep(0.02)
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+    done_before = len(os.listdir(perm_jobs)) if os.path.isdir(perm_jobs) else 0
+    res = subprocess.run([binary, "--quiet", "reproduce", scene, "-o", killed], capture_output=True, text=True, timeout=900, env=env)
+    if res.returncode != 0:
+        return [f"rerun after the kill failed: {res.stderr}"]
+    stages = json.loads(res.stdout)["stages"]
+    if not 0 < done_before < perm_jobs_total:
+        failures.append(f"the kill came at {done_before} of {perm_jobs_total} perm jobs (the test needs it mid-stage)")
+    if stages["perm"] != "run" or stages["shear"] != "skipped":
+        failures.append(f"rerun after the kill: {stages}")
+    if headline_values(killed) != values:
+        failures.append(f"results after the kill differ: {headline_values(killed)} vs {values}")
+    perm_record = json.load(open(os.path.join(killed, "stages.json")))["stages"]["perm"]
+    if perm_record["jobs_reused"] != done_before or perm_record["jobs_run"] != perm_jobs_total - done_before:
+        failures.append(f"rerun after the kill: {perm_record['jobs_run']} perm jobs run and {perm_record['jobs_reused']} reused, "
+                        f"not {perm_jobs_total - done_before} and the {done_before} the killed run finished")
     return failures

@@ -23,17 +23,15 @@ import re
 import math
 import os
 import shutil
-import signal
 import subprocess
 import sys
 import tempfile
-import time
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "cli"))
 from cli_checks import one_line_failure  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from campaign_checks import block_problems, crosscheck_problems, headline_problems  # noqa: E402
+from campaign_checks import block_problems, crosscheck_problems, headline_problems, kill_resume_problems  # noqa: E402
 
 binary = sys.argv[1]
 scene = os.path.join(os.path.dirname(os.path.abspath(__file__)), "tiny.toml")
@@ -272,32 +270,8 @@ res = run("reproduce", scene, "-o", adopted, "--only", "band")
 if res.returncode != 0 or stages(res).get("band") != "run" or "shear" in stages(res):
     failures.append(f"adopting a shear run: {stages(res) if res.returncode == 0 else res.stderr}")
 
-# killed during perm, rerun: the same results
-killed = os.path.join(work, "killed")
-shutil.copytree(out, killed)
-shutil.rmtree(os.path.join(killed, "jobs", "perm"))  # so that the files counted below are the new run's
-proc = subprocess.Popen([binary, "--quiet", "reproduce", scene, "-o", killed, "--from", "perm"], env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-perm_jobs = os.path.join(killed, "jobs", "perm")
-deadline = time.time() + 300
-while time.time() < deadline and proc.poll() is None and (not os.path.isdir(perm_jobs) or len(os.listdir(perm_jobs)) < 8):
-    time.sleep(0.02)
-proc.send_signal(signal.SIGKILL)
-proc.wait()
-done_before = len(os.listdir(perm_jobs)) if os.path.isdir(perm_jobs) else 0
-res = run("reproduce", scene, "-o", killed)
-if res.returncode != 0:
-    failures.append(f"rerun after the kill failed: {res.stderr}")
-else:
-    if not 0 < done_before < 48:
-        failures.append(f"the kill came at {done_before} of 48 perm jobs (the test needs it mid-stage)")
-    if stages(res)["perm"] != "run" or stages(res)["shear"] != "skipped":
-        failures.append(f"rerun after the kill: {stages(res)}")
-    if headline(killed) != values:
-        failures.append(f"results after the kill differ: {headline(killed)} vs {values}")
-    perm_record = json.load(open(os.path.join(killed, "stages.json")))["stages"]["perm"]
-    if perm_record["jobs_reused"] != done_before or perm_record["jobs_run"] != 48 - done_before:
-        failures.append(f"rerun after the kill: {perm_record['jobs_run']} perm jobs run and {perm_record['jobs_reused']} reused, "
-                        f"not {48 - done_before} and the {done_before} the killed run finished")
+# killed during perm, rerun: the same results, with the jobs the killed run finished reused (campaign_checks.py)
+failures.extend(kill_resume_problems(binary, scene, out, os.path.join(work, "killed"), env, values))
 
 
 # bad input
