@@ -29,7 +29,7 @@ std::map<std::string, std::string> json_map(const nlohmann::json& j, const char*
 /// A value for a message: short values whole, long ones (the shear scene's text) by a hash.
 std::string shown(const std::string& value) {
   if (value.size() <= 40 && value.find('\n') == std::string::npos) return value.empty() ? "(none)" : value;
-  return fmt::format("#{:016x}", fnv1a(value.data(), value.size()));
+  return "#" + fnv1a_hex(value);
 }
 
 void compare(const char* what, const std::map<std::string, std::string>& before, const std::map<std::string, std::string>& now,
@@ -124,7 +124,7 @@ std::string fingerprint_of(const std::string& stage, const StageBasis& basis) {
   for (const auto& [k, v] : basis.inputs) text += "input " + k + " " + v + "\n";
   for (const auto& [k, v] : basis.parameters) text += "parameter " + k + "=" + v + "\n";
   for (const auto& [k, v] : basis.code) text += "code " + k + " " + v + "\n";
-  return fmt::format("{:016x}", fnv1a(text.data(), text.size()));
+  return fnv1a_hex(text);
 }
 
 std::vector<std::string> basis_changes(const StageBasis& recorded, const StageBasis& now) {

@@ -12,7 +12,7 @@ namespace shearperm::pipeline {
 
 namespace fs = std::filesystem;
 
-std::string fingerprint_of(const std::string& text) { return fmt::format("{:016x}", fnv1a(text.data(), text.size())); }
+std::string fingerprint_of(const std::string& text) { return fnv1a_hex(text); }
 
 StageLedger::StageLedger(fs::path out, nlohmann::json graph) : out_(std::move(out)), graph_(std::move(graph)) {
   const fs::path path = out_ / "stages.json";

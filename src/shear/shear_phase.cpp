@@ -213,9 +213,9 @@ nlohmann::json settle_and_shear(Experiment& x, const nlohmann::json& compaction)
           {"seconds_per_step", steps_run > 0 ? loop_s / static_cast<double>(steps_run) : 0.0},
           {"particle_steps_per_s", loop_s > 0 ? static_cast<double>(sh.world().particles().size() * static_cast<std::size_t>(steps_run)) / loop_s : 0.0},
           {"threads", omp_get_max_threads()},
-          // the scene as run (overrides applied, [campaign] left out), hashed as pipeline::fingerprint_of
+          // the scene as run (overrides applied, [campaign] left out), as pipeline::fingerprint_of
           // hashes it: lets `reproduce` adopt this run
-          {"scene_fingerprint", fmt::format("{:016x}", fnv1a(scene_text.data(), scene_text.size()))},
+          {"scene_fingerprint", fnv1a_hex(scene_text)},
           {"code", code_hashes()}};  // the code the run was made by: with the scene, what `reproduce` adopts
 }
 

@@ -3,15 +3,14 @@ RUN/compaction.bin and writes the same packing.csv (byte for byte), compaction.j
 aside) and shear history.csv (wall column aside) as an uninterrupted run, and removes the
 compaction checkpoint. On the 565-grain box of test_shear_resume.py, with a checkpoint every 500
 compaction steps. Run by ctest with the shearperm binary as argument."""
-import csv
 import json
 import os
 import shutil
-import signal
 import subprocess
 import sys
 import tempfile
-import time
+
+from cli_checks import history_without_wall, kill_once_written
 
 binary = sys.argv[1]
 here = os.path.dirname(os.path.abspath(__file__))
@@ -29,10 +28,7 @@ def run(*args):
     return subprocess.run([binary, *args], capture_output=True, text=True, timeout=600, env=env)
 
 
-def history(path):
-    with open(path) as f:
-        return [{k: v for k, v in r.items() if k != "wall_s"}
-                for r in csv.DictReader(l for l in f if not l.startswith("#"))]
+history = history_without_wall
 
 
 def compaction(path):
@@ -52,14 +48,8 @@ res = run("shear", small, "-o", ref, *box)
 if res.returncode != 0:
     failures.append(f"reference run rc {res.returncode}: {res.stderr.strip()[-300:]}")
 killed = os.path.join(work, "killed")
-proc = subprocess.Popen([binary, "shear", small, "-o", killed, *box], env=env,
-                        stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
 checkpoint = os.path.join(killed, "compaction.bin")
-deadline = time.time() + 300
-while time.time() < deadline and not os.path.exists(checkpoint) and proc.poll() is None:
-    time.sleep(0.002)
-proc.send_signal(signal.SIGKILL)
-proc.wait()
+kill_once_written([binary, "shear", small, "-o", killed, *box], env, checkpoint, poll=0.002)
 if not os.path.exists(checkpoint) or os.path.exists(os.path.join(killed, "packing.csv")):
     failures.append(f"not killed during the compaction (checkpoint {os.path.exists(checkpoint)}, "
                     f"packing.csv {os.path.exists(os.path.join(killed, 'packing.csv'))})")

@@ -3,14 +3,13 @@ history (wall time aside) and the same snapshot files as an uninterrupted run, a
 On a 565-grain box cut from tests/shear/small.toml with looser compaction stopping tests (the
 resume path does not depend on how well the packing is relaxed, and three full compactions of the
 small scene would cost minutes). Run by ctest with the shearperm binary as argument."""
-import csv
 import os
 import shutil
-import signal
 import subprocess
 import sys
 import tempfile
-import time
+
+from cli_checks import history_without_wall, kill_once_written
 
 binary = sys.argv[1]
 here = os.path.dirname(os.path.abspath(__file__))
@@ -28,23 +27,14 @@ def run(*args):
     return subprocess.run([binary, *args], capture_output=True, text=True, timeout=600, env=env)
 
 
-def history(path):
-    with open(path) as f:
-        return [{k: v for k, v in r.items() if k != "wall_s"}
-                for r in csv.DictReader(l for l in f if not l.startswith("#"))]
+history = history_without_wall
 
 
 ref = os.path.join(work, "ref")
 res = run("shear", small, "-o", ref, *box)
 killed = os.path.join(work, "killed")
-proc = subprocess.Popen([binary, "shear", small, "-o", killed, *box], env=env,
-                        stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
 checkpoint = os.path.join(killed, "checkpoint.bin")
-deadline = time.time() + 300
-while time.time() < deadline and not os.path.exists(checkpoint) and proc.poll() is None:
-    time.sleep(0.005)
-proc.send_signal(signal.SIGKILL)
-proc.wait()
+kill_once_written([binary, "shear", small, "-o", killed, *box], env, checkpoint, poll=0.005)
 if res.returncode != 0 or not os.path.exists(checkpoint):
     failures.append(f"reference run rc {res.returncode} ({res.stderr.strip()[-200:]}), "
                     f"checkpoint present {os.path.exists(checkpoint)}")

@@ -20,8 +20,8 @@ bool is_this_run(const Context& c, const StageBasis& basis) {
   const nlohmann::json summary = read_json(run.summary());
   if (summary.value("scene_fingerprint", "") != fingerprint_of(basis.parameters.at("scene"))) return false;
   if (!summary.contains("code") || !summary["code"].is_object()) return false;  // a run of an older shearperm: its code is not known
-  for (const auto& [unit, hash] : basis.code)
-    if (unit.rfind("stages/", 0) != 0 && summary["code"].value(unit, "") != hash) return false;
+  for (const std::string& unit : shear::code_units())
+    if (summary["code"].value(unit, "") != basis.code.at(unit)) return false;
   return true;
 }
 
