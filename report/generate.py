@@ -36,12 +36,18 @@ calibrate.json (written by the calibrate stage; every list present is charted an
   lbm_stability   [{sweep: tau | gradient, collision: bgk | trt, tau, gradient, status: converged | not converged |
                   diverged, k, k_error (against the campaign's own solve; both absent when diverged), reason (when
                   diverged), steps, wall_s, max_mach}]
-  dem_timestep    [{safety, dt s, status: stable | energy drift | blow-up, energy_error, peak_ratio, peak_strain,
-                  residual_ratio, dilation, grains, steps, wall_s, peak_ratio_change, residual_ratio_change,
-                  dilation_change, largest_change, within_1pct}]; a blow-up row has only safety, status, reason
-  dem_stability   [{safety, status}]
+  dem_timestep    [{safety, inertial_number, seeds, status (the worst over the seeds): stable | energy drift | servo
+                  did not settle | blow-up, outcomes (text), dt s, energy_error (the largest), peak_ratio,
+                  peak_strain, residual_ratio, dilation, servo_error, steps, wall_s (means over the seeds),
+                  peak_ratio_std, residual_ratio_std, dilation_std (the seeds' scatter), peak_ratio_change,
+                  residual_ratio_change, dilation_change (mean paired change against the reference),
+                  peak_ratio_scatter, residual_ratio_scatter, dilation_scatter (the reference's relative
+                  scatter), largest_change, within_scatter, reference, runs: [the seeds' rows]}]; a row stopped
+                  on every seed has no measures, its reason and runs
+  dem_rate        the same over the inertial number
+  dem_stability   [{safety, inertial_number, status, outcomes}]
   choices         {study: text}: the setting the campaign used and what it costs, written under that study's chart
-  campaign        optional {voxel m, tau, gradient, collision, safety}: the campaign's settings, marked in the
+  campaign        optional {voxel m, tau, gradient, collision, safety, inertial_number}: the campaign's settings, marked in the
                   charts; without it the voxel comes from rev.csv, the safety from shear/summary.json
                   (dt / critical_step), collision, τ and gradient from choices.lbm_stability
 

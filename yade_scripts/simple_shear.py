@@ -22,7 +22,8 @@ The set-up, mirroring simple_shear.cpp:
     shearperm's C = beta sqrt(m* k_n)), Law2_ScGeom_MindlinPhys_Mindlin, NewtonIntegrator damping 0,
     dt = scene.json run.dt. YADE's tangential law is Mindlin's (incremental, no-slip stiffness
     8 G* sqrt(R* delta)): compare with shearperm runs made with run.tangential = "mindlin".
-  - servo (SimpleShear::apply_servo): every step the top platen moves by
+  - servo (SimpleShear's step_fraction law, scene.json shear.servo = "step_fraction"; a scene with the
+    impedance law is refused): every step the top platen moves by
     dy = alpha (sigma - sigma*) A / K + v_I dt, v_I += alpha f_I (sigma - sigma*) A / (K dt) clamped
     to +-cap/dt, |dy| <= cap = 1% of the smallest radius, K = sum 3F/(2 delta) n_y^2 over the top
     platen's contacts with free grains, updated every stiffness_every servo steps; sigma from the
@@ -76,6 +77,9 @@ CFG = shear_args()
 SC = common.read_scene_json(CFG["run"])
 PACK = common.read_particles_csv(os.path.join(CFG["run"], "packing.csv"))
 MAT, SH, RUNS = SC["material"], SC["shear"], SC["run"]
+if SH.get("servo", "step_fraction") != "step_fraction":
+    sys.exit(f"{CFG['run']}/scene.json: servo {SH['servo']!r}; this script emulates the step_fraction servo only: shear with "
+             "--set shear.servo='\"step_fraction\"' to compare with YADE")
 FINAL = CFG["strain"] if CFG["strain"] is not None else SH["strain"]
 if RUNS.get("damping_mass", "reduced") != "reduced":
     raise SystemExit("YADE's Mindlin law uses the reduced mass: run.damping_mass must be 'reduced'")

@@ -4,6 +4,17 @@ import json
 from .common import esc, fmt, num
 from .tables import table_html
 
+DEM_SWEEP_COLUMNS = [("safety", "safety (–)", 1), ("inertial_number", "I (–)", 1), ("dt", "Δt (s)", 1), ("status", "status", None),
+                     ("outcomes", "seeds' outcomes", None), ("energy_error", "energy error (%)", 100),
+                     ("peak_ratio", "peak τ/σ (–)", 1), ("peak_ratio_std", "± seeds", 1), ("peak_strain", "peak strain (%)", 100),
+                     ("residual_ratio", "residual τ/σ (–)", 1), ("residual_ratio_std", "± seeds", 1),
+                     ("dilation", "dilation (%)", 100), ("dilation_std", "± seeds (%)", 100),
+                     ("peak_ratio_change", "Δ peak (%)", 100), ("peak_ratio_scatter", "scatter (%)", 100),
+                     ("residual_ratio_change", "Δ residual (%)", 100), ("residual_ratio_scatter", "scatter (%)", 100),
+                     ("dilation_change", "Δ dilation (%)", 100), ("dilation_scatter", "scatter (%)", 100),
+                     ("within_scatter", "within scatter", None), ("reference", "reference", None),
+                     ("servo_error", "servo error (%)", 100), ("steps", "steps", 1), ("wall_s", "wall (s)", 1),
+                     ("reason", "reason", None)]
 CALIB_COLUMNS = {  # study -> [(key, header, scale: None for text)]; keys not named follow, CALIB_HIDDEN left out
     "voxel_measures": [("voxel", "voxel (mm)", 1e3), ("porosity", "φ (–)", 1), ("porosity_error", "φ change (%)", 100),
                        ("euler_26", "χ 26-conn. (–)", 1), ("euler_error", "χ change (%)", 100),
@@ -17,17 +28,13 @@ CALIB_COLUMNS = {  # study -> [(key, header, scale: None for text)]; keys not na
                       ("k_error", "k error (%)", 100), ("steps", "steps", 1), ("wall_s", "wall (s)", 1),
                       ("max_mach", "max Mach (–)", 1), ("reason", "reason", None), ("voxel", "voxel (mm)", 1e3),
                       ("percolating", "percolating", None)],
-    "dem_timestep": [("safety", "safety (–)", 1), ("dt", "Δt (s)", 1), ("status", "status", None),
-                     ("energy_error", "energy error (%)", 100), ("peak_ratio", "peak τ/σ (–)", 1),
-                     ("peak_strain", "peak strain (%)", 100), ("residual_ratio", "residual τ/σ (–)", 1),
-                     ("dilation", "dilation (%)", 100), ("peak_ratio_change", "Δ peak (%)", 100),
-                     ("residual_ratio_change", "Δ residual (%)", 100), ("dilation_change", "Δ dilation (%)", 100),
-                     ("largest_change", "largest Δ (%)", 100), ("within_1pct", "within 1%", None),
-                     ("steps", "steps", 1), ("wall_s", "wall (s)", 1), ("reason", "reason", None)],
-    "dem_stability": [("safety", "safety (–)", 1), ("status", "status", None)],
+    "dem_timestep": DEM_SWEEP_COLUMNS,
+    "dem_rate": DEM_SWEEP_COLUMNS,
+    "dem_stability": [("safety", "safety (–)", 1), ("inertial_number", "I (–)", 1), ("status", "status", None),
+                      ("outcomes", "seeds' outcomes", None)],
 }
-CALIB_HIDDEN = {"voxels", "fluid_nodes", "grains"}  # sizes of the run, said in the captions or of no use here
-CALIB_STATUS = {"converged": "ok", "stable": "ok", "diverged": "bad", "blow-up": "bad"}
+CALIB_HIDDEN = {"voxels", "fluid_nodes", "grains", "runs", "seeds", "largest_change"}  # sizes of the run, said in the captions or of no use here
+CALIB_STATUS = {"converged": "ok", "stable": "ok", "diverged": "bad", "blow-up": "bad", "servo did not settle": "bad"}
 
 
 def calib_cell(v, scale):

@@ -75,8 +75,8 @@ void read_compaction(const Reader& rd, const toml::table& t, ShearScene& s) {
 }
 
 void read_shear(const Reader& rd, const toml::table& t, ShearScene& s) {
-  rd.only_keys(t, "shear", {"vertical_stress", "inertial_number", "strain", "platen_thickness", "snapshot_every", "ramp_strain", "servo_gain",
-                            "settle_hold", "settle_tolerance"});
+  rd.only_keys(t, "shear", {"vertical_stress", "inertial_number", "strain", "platen_thickness", "snapshot_every", "ramp_strain", "servo",
+                            "servo_impedance_factor", "servo_integral_round_trips", "servo_gain", "settle_hold", "settle_tolerance"});
   ShearSettings& sh = s.shear;
   sh.vertical_stress = positive(rd, t, "vertical_stress", s.compaction.target_mean_stress);
   s.inertial_number = positive(rd, t, "inertial_number", 1e-3);
@@ -86,6 +86,13 @@ void read_shear(const Reader& rd, const toml::table& t, ShearScene& s) {
   if (sh.platen_thickness > 0.25 * s.size[1]) rd.fail(t, "platen_thickness must be at most a quarter of the height");
   sh.ramp_strain = rd.number(t, "ramp_strain").value_or(sh.ramp_strain);
   if (sh.ramp_strain < 0) rd.fail(*t.get("ramp_strain"), "ramp_strain must be >= 0");
+  if (const auto law = rd.text(t, "servo")) {
+    if (*law == "impedance") sh.servo = ServoLaw::impedance;
+    else if (*law == "step_fraction") sh.servo = ServoLaw::step_fraction;
+    else rd.fail(*t.get("servo"), "servo must be \"impedance\" (absorbing, physical time) or \"step_fraction\" (a fraction of the error per step)");
+  }
+  sh.impedance_factor = positive(rd, t, "servo_impedance_factor", sh.impedance_factor);
+  sh.integral_round_trips = positive(rd, t, "servo_integral_round_trips", sh.integral_round_trips);
   sh.servo_gain = positive(rd, t, "servo_gain", sh.servo_gain);
   if (sh.servo_gain >= 1) rd.fail(*t.get("servo_gain"), "servo_gain must be in (0, 1)");
   s.settle_hold = static_cast<long>(positive(rd, t, "settle_hold", static_cast<double>(s.settle_hold)));
@@ -124,14 +131,16 @@ ShearScene load_shear_scene(const std::filesystem::path& path, const std::vector
   read_shear(rd, section(rd, root, "shear", empty), s);
   const toml::table& run = section(rd, root, "run", empty);
   std::set<std::string> keys = scene_toml::kSettingsKeys;
-  keys.insert({"history_every", "checkpoint_every", "compaction_checkpoint_every"});
+  keys.insert({"history_every", "checkpoint_every", "compaction_checkpoint_every", "profile_every", "profile_slabs"});
   rd.only_keys(run, "run", keys);
   scene_toml::read_settings(rd, run, s.settings);
   s.history_every = static_cast<long>(rd.number(run, "history_every").value_or(0.0));
   s.checkpoint_every = static_cast<long>(rd.number(run, "checkpoint_every").value_or(0.0));
   s.compaction_checkpoint_every = static_cast<long>(rd.number(run, "compaction_checkpoint_every").value_or(0.0));
-  if (s.history_every < 0 || s.checkpoint_every < 0 || s.compaction_checkpoint_every < 0)
-    rd.fail(run, "history_every, checkpoint_every and compaction_checkpoint_every must be >= 0");
+  s.profile_every = static_cast<long>(rd.number(run, "profile_every").value_or(0.0));
+  s.profile_slabs = static_cast<int>(rd.number(run, "profile_slabs").value_or(0.0));
+  if (s.history_every < 0 || s.checkpoint_every < 0 || s.compaction_checkpoint_every < 0 || s.profile_every < 0 || s.profile_slabs < 0)
+    rd.fail(run, "history_every, checkpoint_every, compaction_checkpoint_every, profile_every and profile_slabs must be >= 0");
   return s;
 }
 

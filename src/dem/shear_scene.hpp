@@ -8,11 +8,13 @@
 //                gain (20 1/s), max_unbalanced (1e-3), max_kinetic_to_elastic (1e-6), stress_tolerance (0.01),
 //                hold_steps (1000), relax (enthalpy | restrain), max_steps (CompactionSettings, packing.hpp)
 //   [shear]      vertical_stress (= mean_stress), inertial_number (1e-3), strain (0.2), platen_thickness
-//                (2 d50), snapshot_every (0.02), ramp_strain (0.002), servo_gain (0.2), settle_hold (500),
-//                settle_tolerance (0.02)
+//                (2 d50), snapshot_every (0.02), ramp_strain (0.002), servo (impedance | step_fraction),
+//                servo_impedance_factor (1), servo_integral_round_trips (0.5), servo_gain (0.2, step_fraction),
+//                settle_hold (500), settle_tolerance (0.02)
 //   [run]        dt, safety (0.3), tangential, mass_damping, skin, damping_components, damping_mass,
 //                history_every (steps; 0: every 0.1% strain), checkpoint_every (steps; 0: every 1% strain),
-//                compaction_checkpoint_every (steps; 0: kCompactionCheckpointEvery)
+//                compaction_checkpoint_every (steps; 0: kCompactionCheckpointEvery), profile_every (steps
+//                between RUN/profile_history.csv records; 0: none), profile_slabs (0: one per 2 d50)
 // The shear rate follows from the inertial number I = γ̇ d50 √(ρ/σ_yy) (GDR MiDi 2004; I <= 1e-3
 // is quasi-static).
 #include <cstdint>
@@ -42,6 +44,8 @@ struct ShearScene {
   Settings settings;
   long history_every = 0, checkpoint_every = 0;  // steps (0: by strain, see above)
   long compaction_checkpoint_every = 0;          // steps between the compaction's checkpoints (0: kCompactionCheckpointEvery)
+  long profile_every = 0;                        // steps between RUN/profile_history.csv records (0: none)
+  int profile_slabs = 0;                         // slabs of a profile (0: one per 2 d50 of the free height)
   std::string source;
 
   /// The sparse cell: `size` scaled so that the grains at expected_solid_fraction fill it.

@@ -18,6 +18,8 @@ std::vector<Platen> classify(const Particles& g, const PeriodicBox& cell, const 
   if (!(s.vertical_stress > 0)) throw std::invalid_argument("simple shear: the vertical stress must be positive");
   if (!(s.shear_rate > 0)) throw std::invalid_argument("simple shear: the shear rate must be positive");
   if (!(s.servo_gain > 0 && s.servo_gain < 1)) throw std::invalid_argument("simple shear: the servo gain must be in (0, 1)");
+  if (!(s.impedance_factor > 0 && s.integral_round_trips > 0))
+    throw std::invalid_argument("simple shear: the servo's impedance factor and integral round trips must be positive");
   if (!(s.ramp_strain >= 0) || s.stiffness_every < 1) throw std::invalid_argument("simple shear: ramp strain >= 0 and stiffness_every >= 1");
   std::vector<Platen> out(g.size(), Platen::none);
   std::array<std::size_t, 3> count{};
@@ -58,44 +60,75 @@ SimpleShear::SimpleShear(const Particles& grains, std::vector<Material> material
   step_cap_ = 0.01 * *std::min_element(r.begin(), r.end());
   free_grains_ = static_cast<std::size_t>(std::count(platen_.begin(), platen_.end(), Platen::none));
   update_stiffness();
+  const double per_step = stiffness_ * world_.dt() / (area() * servo_impedance());
+  if (settings_.servo == ServoLaw::impedance && !(per_step < 1))
+    throw std::invalid_argument(
+        "simple shear: the impedance servo cannot settle at this step: its per-step correction K dt / (A Z) is " + std::to_string(per_step) +
+        " (>= 1 overshoots every step); raise shear.servo_impedance_factor or lower run.safety");
+}
+
+double SimpleShear::servo_impedance() const {
+  if (settings_.servo == ServoLaw::impedance) return settings_.impedance_factor * impedance();
+  return stiffness_ * world_.dt() / (settings_.servo_gain * area());
 }
 
 double SimpleShear::platen_normal_stress() const { return world_.bodies()[kTop].contact_force[1] / area(); }
 double SimpleShear::platen_shear_stress() const { return -world_.bodies()[kTop].contact_force[0] / area(); }
 
 void SimpleShear::update_stiffness() {
-  // K = Σ dF_n/dδ n_y² over the top platen's contacts with free grains; Hertz: dF/dδ = 3F/(2δ)
+  // K = Σ dF_n/dδ n_y² over the top platen's contacts with free grains; Hertz: dF/dδ = 3F/(2δ).
+  // M = (1/V) Σ dF_n/dδ l² n_y⁴ over the free-free contacts: σ_yy of an affine strain ε_yy of the
+  // normal springs (Voigt; the tangential springs left out), V = A H.
   const Particles& p = world_.particles();
   stiffness_ = 0;
+  double modulus_sum = 0, free_mass = 0;
   world_.contacts(contacts_);
   for (const World::Contact& c : contacts_) {
-    const bool top_i = platen_[static_cast<std::size_t>(c.i)] == Platen::top, top_j = platen_[static_cast<std::size_t>(c.j)] == Platen::top;
-    if (top_i == top_j) continue;
+    const Platen pi = platen_[static_cast<std::size_t>(c.i)], pj = platen_[static_cast<std::size_t>(c.j)];
     const double reach = p.radius[world_.index_of(static_cast<std::size_t>(c.i))] + p.radius[world_.index_of(static_cast<std::size_t>(c.j))];
-    const double overlap = reach - c.branch.norm();
-    const double ny = c.branch[1] / c.branch.norm();
-    if (overlap > 0 && c.normal_force > 0) stiffness_ += 1.5 * c.normal_force / overlap * ny * ny;
+    const double length = c.branch.norm(), overlap = reach - length, ny = c.branch[1] / length;
+    if (!(overlap > 0 && c.normal_force > 0)) continue;
+    const double kn = 1.5 * c.normal_force / overlap;
+    if ((pi == Platen::top) != (pj == Platen::top)) stiffness_ += kn * ny * ny;
+    if (pi == Platen::none && pj == Platen::none) modulus_sum += kn * length * length * ny * ny * ny * ny;
   }
+  for (std::size_t k = 0; k < p.size(); ++k)
+    if (platen_[world_.original_index(k)] == Platen::none) free_mass += p.mass[k];
+  const double volume = area() * height();
+  bulk_density_ = free_mass / volume;
+  wave_speed_ = bulk_density_ > 0 ? std::sqrt(modulus_sum / volume / bulk_density_) : 0.0;
+}
+
+double SimpleShear::servo_speed(double error) {
+  const double dt = world_.dt(), cap = step_cap_ / dt;
+  if (settings_.servo == ServoLaw::impedance) {
+    const double z = servo_impedance();
+    if (!(z > 0)) return -cap;  // no contact yet: approach
+    const double integral_time = settings_.integral_round_trips * 2 * height() / wave_speed_;
+    integral_speed_ = std::clamp(integral_speed_ + dt * error / (z * integral_time), -cap, cap);
+    return error / z + integral_speed_;
+  }
+  // step_fraction: the proportional part a fraction α of the error per step; the integral part the
+  // steady speed a dilating sample needs (a proportional servo alone lags a constant dilation rate
+  // by v dt K / (α A), 6% of σ_yy on the small test scene). Written as a displacement per step, as
+  // before the impedance law, so that its runs repeat bit for bit.
+  const double step_cap = step_cap_;
+  const double correction = stiffness_ > 0 ? error * area() / stiffness_ : -step_cap;
+  integral_speed_ = std::clamp(integral_speed_ + settings_.servo_gain * settings_.integral_fraction * correction / dt, -step_cap / dt, step_cap / dt);
+  const double dy = stiffness_ > 0 ? settings_.servo_gain * correction + integral_speed_ * dt : -step_cap;
+  return std::clamp(dy, -step_cap, step_cap) / dt;
 }
 
 void SimpleShear::apply_servo(double speed_x) {
   if (servo_steps_++ % settings_.stiffness_every == 0) update_stiffness();
-  const double dt = world_.dt();
-  const double cap = step_cap_;
   const double error = platen_normal_stress() - settings_.vertical_stress;  // > 0: too much load, move up
-  // proportional part: a fraction α of the error per step; integral part: the steady speed a
-  // dilating sample needs (a proportional servo alone lags a constant dilation rate by
-  // v dt K / (α A), 6% of σ_yy on the small test scene)
-  const double correction = stiffness_ > 0 ? error * area() / stiffness_ : -cap;
-  integral_speed_ = std::clamp(integral_speed_ + settings_.servo_gain * settings_.integral_fraction * correction / dt, -cap / dt, cap / dt);
-  const double dy = stiffness_ > 0 ? settings_.servo_gain * correction + integral_speed_ * dt : -cap;
-  RigidBody& top = world_.bodies()[kTop];
-  top.velocity = Vec3(speed_x, std::clamp(dy, -cap, cap) / dt, 0);
+  const double cap = step_cap_ / world_.dt();
+  world_.bodies()[kTop].velocity = Vec3(speed_x, std::clamp(servo_speed(error), -cap, cap), 0);
 }
 
-bool SimpleShear::settle(double tolerance, long hold, long max_steps) {
-  long held = 0;
-  for (long s = 0; s < max_steps && held < hold; ++s) {
+SettleResult SimpleShear::settle(double tolerance, long hold, long max_steps) {
+  long held = 0, s = 0;
+  for (; s < max_steps && held < hold; ++s) {
     apply_servo(0);
     const double vy = world_.bodies()[kTop].velocity[1];
     world_.step();
@@ -106,7 +139,7 @@ bool SimpleShear::settle(double tolerance, long hold, long max_steps) {
   // the shear starts from the settled height: strain and height are measured from here
   initial_height_ += displacement_[1];
   displacement_ = Vec3::Zero();
-  return held >= hold;
+  return {held >= hold, platen_normal_stress() / settings_.vertical_stress - 1, static_cast<double>(s) * world_.dt(), s};
 }
 
 void SimpleShear::step() {
@@ -129,6 +162,8 @@ void SimpleShear::save(std::ostream& os) const {
   os.write(reinterpret_cast<const char*>(&integral_speed_), sizeof integral_speed_);
   os.write(reinterpret_cast<const char*>(&shear_steps_), sizeof shear_steps_);
   os.write(reinterpret_cast<const char*>(&servo_steps_), sizeof servo_steps_);
+  os.write(reinterpret_cast<const char*>(&wave_speed_), sizeof wave_speed_);
+  os.write(reinterpret_cast<const char*>(&bulk_density_), sizeof bulk_density_);
   if (!os) throw std::runtime_error("cannot write the checkpoint");
 }
 
@@ -137,7 +172,8 @@ void SimpleShear::load(std::istream& is) {
   if (!is.read(reinterpret_cast<char*>(displacement_.data()), sizeof(double) * 3) ||
       !is.read(reinterpret_cast<char*>(&initial_height_), sizeof initial_height_) || !is.read(reinterpret_cast<char*>(&stiffness_), sizeof stiffness_) ||
       !is.read(reinterpret_cast<char*>(&integral_speed_), sizeof integral_speed_) ||
-      !is.read(reinterpret_cast<char*>(&shear_steps_), sizeof shear_steps_) || !is.read(reinterpret_cast<char*>(&servo_steps_), sizeof servo_steps_))
+      !is.read(reinterpret_cast<char*>(&shear_steps_), sizeof shear_steps_) || !is.read(reinterpret_cast<char*>(&servo_steps_), sizeof servo_steps_) ||
+      !is.read(reinterpret_cast<char*>(&wave_speed_), sizeof wave_speed_) || !is.read(reinterpret_cast<char*>(&bulk_density_), sizeof bulk_density_))
     throw std::runtime_error("checkpoint truncated");
 }
 

@@ -3,10 +3,14 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <map>
+#include <memory>
+#include <mutex>
 #include <sstream>
 
 #include <fmt/format.h>
 
+#include "core/atomic_file.hpp"
 #include "core/csv_table.hpp"
 #include "lbm/permeability.hpp"
 #include "pipeline/campaign_settings.hpp"
@@ -26,7 +30,24 @@ std::string geometry_key(double dx) { return "geometry_" + mm(dx) + "mm"; }
 std::string lbm_voxel_key(double dx) { return "lbm_voxel_" + mm(dx) + "mm"; }
 std::string tau_key(const std::string& collision, double tau) { return fmt::format("lbm_{}_tau{:g}", collision, tau); }
 std::string gradient_key(const std::string& collision, double g) { return fmt::format("lbm_{}_gradient{:g}", collision, g); }
-std::string dem_key(double safety) { return fmt::format("dem_safety{:g}", safety); }
+/// One short shear of the DEM studies: the seed's packing at one (safety, inertial number).
+struct DemPoint {
+  int seed = 1;
+  double safety = 0, inertial_number = 0;
+};
+std::string dem_key(const DemPoint& p) { return fmt::format("dem_seed{}_safety{:g}_inertial{:g}", p.seed, p.safety, p.inertial_number); }
+bool same_setting(double a, double b) { return std::abs(a / b - 1) < 1e-9; }
+
+/// The study's settings (the safeties at the scene's inertial number, or the inertial numbers at
+/// the scene's safety) as points of one seed.
+std::vector<DemPoint> sweep_points(const CalibrateInputs& in, const std::string& study, int seed) {
+  std::vector<DemPoint> out;
+  if (study == "safety")
+    for (double x : in.settings.safeties) out.push_back({seed, x, in.scene_inertial_number});
+  else
+    for (double i : in.settings.inertial_numbers) out.push_back({seed, in.scene_safety, i});
+  return out;
+}
 
 double finest(const std::vector<double>& voxels) { return *std::min_element(voxels.begin(), voxels.end()); }
 
@@ -63,9 +84,8 @@ nlohmann::json solve(const voxel::Image& image, const CalibrateLbm& lbm, const s
   return out;
 }
 
-/// The short shear's measures from its own files (history.csv, summary.json); a run the World
-/// stopped is a blow-up with its message.
-nlohmann::json dem_measures(const fs::path& run, double safety) {
+/// The short shear's measures from its own files (history.csv, summary.json).
+nlohmann::json dem_measures(const fs::path& run, const DemPoint& p) {
   std::ifstream in(shear::RunDir(run).summary());
   const nlohmann::json s = nlohmann::json::parse(in);
   const CsvTable h = read_csv_table(shear::RunDir(run).history());
@@ -79,20 +99,23 @@ nlohmann::json dem_measures(const fs::path& run, double safety) {
   }
   const double error = work_in > 0 ? drift / work_in : 0.0;
   const nlohmann::json& st = s.at("strength");
-  return {{"safety", safety},
+  return {{"seed", p.seed},
+          {"safety", p.safety},
+          {"inertial_number", p.inertial_number},
           {"dt", s.at("dt")},
           {"status", error > 0.01 ? "energy drift" : "stable"},
           {"energy_error", error},
+          {"servo_error", st.at("servo_max_error_after_1pct")},
           {"peak_ratio", st.at("peak_stress_ratio")},
           {"peak_strain", st.at("peak_strain")},
           {"residual_ratio", tail ? residual / tail : 0.0},
           {"dilation", st.at("final_volumetric_strain")},
           {"grains", s.at("grains")},
-          {"steps", s.at("compaction").at("steps").get<long>() + s.at("shear_steps").get<long>()},
+          {"steps", s.at("shear_steps")},
           {"wall_s", s.at("wall_s")}};
 }
 
-/// A finished short shear of this very scene (the LBM settings changed, not the DEM's).
+/// A finished run in `run` of this very scene with `extra` overrides (the LBM settings changed, not the DEM's).
 bool same_run(const CalibrateInputs& in, const fs::path& run, const std::vector<std::string>& extra) {
   std::ifstream f(shear::RunDir(run).summary());
   if (!f) return false;
@@ -100,6 +123,60 @@ bool same_run(const CalibrateInputs& in, const fs::path& run, const std::vector<
   std::vector<std::string> all = in.overrides;
   all.insert(all.end(), extra.begin(), extra.end());
   return s.is_object() && fs::exists(shear::RunDir(run).history()) && s.value("scene_fingerprint", "") == fingerprint_of(shear_scene_text(in.scene, all));
+}
+
+std::vector<std::string> with_overrides(const CalibrateInputs& in, const std::vector<std::string>& extra) {
+  std::vector<std::string> all = in.overrides;
+  all.insert(all.end(), extra.begin(), extra.end());
+  return all;
+}
+
+std::vector<std::string> packing_overrides(const CalibrateInputs& in, int seed) {
+  const auto& size = in.settings.dem_size;
+  return {fmt::format("packing.size=[{:.17g}, {:.17g}, {:.17g}]", size[0], size[1], size[2]), fmt::format("packing.seed={}", seed),
+          fmt::format("shear.strain={:.17g}", in.settings.dem_strain), fmt::format("shear.snapshot_every={:.17g}", in.settings.dem_strain)};
+}
+
+/// The seed's compacted packing (at the scene's own safety), made once: dem_dir/seed_S/packing,
+/// reused while its record names the same scene.
+fs::path seed_packing(const CalibrateInputs& in, int seed) {
+  const fs::path dir = in.dem_dir / fmt::format("seed_{}", seed) / "packing";
+  const std::vector<std::string> overrides = with_overrides(in, packing_overrides(in, seed));
+  const std::string key = fingerprint_of(shear_scene_text(in.scene, overrides));
+  const fs::path record = dir / "packing_scene.txt";
+  std::ifstream old(record);
+  std::string recorded;
+  if (old >> recorded && recorded == key && fs::exists(shear::RunDir(dir).packing())) return dir;
+  std::error_code ec;
+  fs::remove_all(dir, ec);
+  shear::run_experiment({in.scene, overrides, dir, false, true, true});
+  write_file_atomic(record, [&](std::ostream& os) { os << key << "\n"; });
+  return dir;
+}
+
+/// One short shear: the seed's packing copied into its own folder, sheared at the point's
+/// settings; a stop is a result: "servo did not settle" or "blow-up" with the message.
+nlohmann::json dem_run(const CalibrateInputs& in, const DemPoint& p, std::once_flag& packed) {
+  const fs::path run = in.dem_dir / fmt::format("seed_{}", p.seed) / fmt::format("safety_{:g}_inertial_{:g}", p.safety, p.inertial_number);
+  std::vector<std::string> extra = packing_overrides(in, p.seed);
+  extra.insert(extra.end(), {fmt::format("run.safety={:.17g}", p.safety), fmt::format("shear.inertial_number={:.17g}", p.inertial_number)});
+  try {
+    if (!same_run(in, run, extra)) {
+      std::call_once(packed, [&] { seed_packing(in, p.seed); });
+      const fs::path packing = in.dem_dir / fmt::format("seed_{}", p.seed) / "packing";
+      std::error_code ec;
+      fs::remove_all(run, ec);
+      fs::create_directories(run);
+      for (const char* name : {"compaction.json", "packing.csv", "scene.json", "sparse.csv"})
+        if (fs::exists(packing / name)) fs::copy_file(packing / name, run / name);
+      shear::run_experiment({in.scene, with_overrides(in, extra), run, true, true, false});
+    }
+  } catch (const std::exception& e) {
+    const std::string what = e.what();
+    return nlohmann::json{{"seed", p.seed}, {"safety", p.safety}, {"inertial_number", p.inertial_number},
+                          {"status", what.find("did not settle") != std::string::npos ? "servo did not settle" : "blow-up"}, {"reason", what}};
+  }
+  return dem_measures(run, p);
 }
 
 double relative(double value, double reference) { return reference != 0 ? value / reference - 1 : 0.0; }
@@ -132,22 +209,19 @@ std::vector<CalibrateJob> calibrate_jobs(const CalibrateInputs& in) {
                                      in.settings.stability_steps);
                       }});
   }
-  for (double safety : s.safeties)
-    jobs.push_back({dem_key(safety), 30.0 * 0.3 / safety, [&in, safety] {
-                      const fs::path run = in.dem_dir / fmt::format("safety_{:g}", safety);
-                      const std::vector<std::string> overrides = {
-                          fmt::format("packing.size=[{:.17g}, {:.17g}, {:.17g}]", in.settings.dem_size[0], in.settings.dem_size[1], in.settings.dem_size[2]),
-                          fmt::format("shear.strain={:.17g}", in.settings.dem_strain), fmt::format("shear.snapshot_every={:.17g}", in.settings.dem_strain),
-                          fmt::format("run.safety={:.17g}", safety)};
-                      try {
-                        std::vector<std::string> all = in.overrides;
-                        all.insert(all.end(), overrides.begin(), overrides.end());
-                        if (!same_run(in, run, overrides)) shear::run_experiment({in.scene, all, run, false, true, false});
-                      } catch (const std::exception& e) {
-                        return nlohmann::json{{"safety", safety}, {"status", "blow-up"}, {"reason", e.what()}};
-                      }
-                      return dem_measures(run, safety);
-                    }});
+  // the DEM studies: each seed's packing is compacted once, by whichever of its shears runs first
+  auto packed = std::make_shared<std::map<int, std::once_flag>>();
+  for (int seed : s.dem_seeds) (*packed)[seed];
+  std::vector<DemPoint> points;
+  for (int seed : s.dem_seeds)
+    for (const char* study : {"safety", "rate"})
+      for (const DemPoint& p : sweep_points(in, study, seed))
+        if (std::none_of(points.begin(), points.end(), [&](const DemPoint& q) {
+              return q.seed == p.seed && same_setting(q.safety, p.safety) && same_setting(q.inertial_number, p.inertial_number);
+            }))
+          points.push_back(p);
+  for (const DemPoint& p : points)
+    jobs.push_back({dem_key(p), 8.0 * (in.scene_safety / p.safety) * (1e-3 / p.inertial_number), [&in, p, packed] { return dem_run(in, p, packed->at(p.seed)); }});
   return jobs;
 }
 
@@ -201,24 +275,111 @@ nlohmann::json lbm_stability_rows(const CalibrateInputs& in, const std::function
   return rows;
 }
 
-nlohmann::json dem_rows(const CalibrateInputs& in, const std::function<nlohmann::json(const std::string&)>& result_of) {
-  nlohmann::json rows = nlohmann::json::array();
-  for (double safety : in.settings.safeties) rows.push_back(result_of(dem_key(safety)));
-  // changes against the smallest step that ran stably
-  const auto ref = std::find_if(rows.begin(), rows.end(), [](const nlohmann::json& r) { return r.value("status", "") == "stable"; });
-  if (ref == rows.end()) return rows;
-  const nlohmann::json base = *ref;
-  for (nlohmann::json& r : rows) {
-    if (!r.contains("peak_ratio")) continue;
-    double worst = 0;
-    for (const char* key : {"peak_ratio", "residual_ratio", "dilation"}) {
-      const double change = relative(r[key], base[key]);
-      r[std::string(key) + "_change"] = change;
-      worst = std::max(worst, std::abs(change));
-    }
-    r["largest_change"] = worst;
-    r["within_1pct"] = worst <= 0.01;
+constexpr const char* kDemMeasures[] = {"peak_ratio", "residual_ratio", "dilation"};
+
+/// The worst of the seeds' outcomes (a stop before a drift before stable).
+std::string worst_status(const std::vector<nlohmann::json>& runs) {
+  static const std::vector<std::string> order = {"stable", "energy drift", "servo did not settle", "blow-up"};
+  std::size_t worst = 0;
+  for (const auto& r : runs) {
+    const auto at = std::find(order.begin(), order.end(), r.value("status", std::string("blow-up")));
+    worst = std::max(worst, static_cast<std::size_t>(at - order.begin()));
   }
+  return order[std::min(worst, order.size() - 1)];
+}
+
+double mean_of(const std::vector<double>& v) {
+  double sum = 0;
+  for (double x : v) sum += x;
+  return v.empty() ? 0.0 : sum / static_cast<double>(v.size());
+}
+
+/// Sample standard deviation (n - 1); 0 for fewer than two values.
+double std_of(const std::vector<double>& v) {
+  if (v.size() < 2) return 0.0;
+  const double m = mean_of(v);
+  double sum = 0;
+  for (double x : v) sum += (x - m) * (x - m);
+  return std::sqrt(sum / static_cast<double>(v.size() - 1));
+}
+
+/// One row per setting of the study ("safety" or "rate"): the seeds' runs, their means and scatter;
+/// against the most careful setting (the first whose every seed has measures), each measure's
+/// change as the mean of the seeds' paired relative changes, and whether every change lies within
+/// that setting's seed scatter (its relative standard deviation).
+nlohmann::json sweep_rows(const CalibrateInputs& in, const std::function<nlohmann::json(const std::string&)>& result_of, const std::string& study) {
+  const std::size_t settings = study == "safety" ? in.settings.safeties.size() : in.settings.inertial_numbers.size();
+  std::vector<std::vector<nlohmann::json>> runs(settings);
+  for (int seed : in.settings.dem_seeds) {
+    const std::vector<DemPoint> points = sweep_points(in, study, seed);
+    for (std::size_t k = 0; k < settings; ++k) runs[k].push_back(result_of(dem_key(points[k])));
+  }
+  const auto measured = [](const nlohmann::json& r) { return r.contains("peak_ratio"); };
+  std::size_t ref = settings;
+  for (std::size_t k = 0; k < settings && ref == settings; ++k)
+    if (std::all_of(runs[k].begin(), runs[k].end(), measured)) ref = k;
+  nlohmann::json rows = nlohmann::json::array();
+  for (std::size_t k = 0; k < settings; ++k) {
+    const DemPoint setting = sweep_points(in, study, 1)[k];
+    nlohmann::json row = {{"safety", setting.safety}, {"inertial_number", setting.inertial_number}, {"seeds", runs[k].size()}, {"status", worst_status(runs[k])}};
+    std::map<std::string, int> outcomes;
+    for (const auto& r : runs[k]) ++outcomes[r.value("status", std::string("?"))];
+    std::string said;
+    for (const auto& [status, n] : outcomes) said += (said.empty() ? "" : ", ") + fmt::format("{} {}", n, status);
+    row["outcomes"] = said;
+    std::vector<nlohmann::json> ok;
+    for (const auto& r : runs[k])
+      if (measured(r)) ok.push_back(r);
+    if (ok.empty()) {
+      row["reason"] = runs[k].front().value("reason", std::string());
+      row["runs"] = runs[k];
+      rows.push_back(row);
+      continue;
+    }
+    const auto values = [&](const std::vector<nlohmann::json>& rs, const char* key) {
+      std::vector<double> v;
+      for (const auto& r : rs) v.push_back(r.value(key, 0.0));
+      return v;
+    };
+    for (const char* key : {"peak_ratio", "peak_strain", "residual_ratio", "dilation", "wall_s", "steps", "servo_error"}) row[key] = mean_of(values(ok, key));
+    for (const char* key : kDemMeasures) row[std::string(key) + "_std"] = std_of(values(ok, key));
+    const std::vector<double> energy = values(ok, "energy_error");
+    row["energy_error"] = *std::max_element(energy.begin(), energy.end());
+    row["dt"] = ok.front().at("dt"), row["grains"] = ok.front().at("grains");
+    if (ref < settings) {
+      double largest = 0;
+      bool within = true;
+      for (const char* key : kDemMeasures) {
+        std::vector<double> paired, reference;
+        for (std::size_t seed = 0; seed < runs[k].size(); ++seed)
+          if (measured(runs[k][seed])) paired.push_back(relative(runs[k][seed].value(key, 0.0), runs[ref][seed].value(key, 0.0)));
+        for (const auto& r : runs[ref]) reference.push_back(r.value(key, 0.0));
+        const double change = mean_of(paired), scatter = std_of(reference) / std::abs(mean_of(reference));
+        row[std::string(key) + "_change"] = change;
+        row[std::string(key) + "_scatter"] = scatter;
+        largest = std::max(largest, std::abs(change));
+        within = within && std::abs(change) <= scatter;
+      }
+      row["largest_change"] = largest;
+      row["within_scatter"] = within && row["status"] == "stable";
+      row["reference"] = k == ref;
+    }
+    row["runs"] = runs[k];
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+/// Every (safety, inertial number) the studies ran, with its worst outcome over the seeds.
+nlohmann::json stability_rows(const nlohmann::json& timestep, const nlohmann::json& rate) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (const nlohmann::json* study : {&timestep, &rate})
+    for (const auto& r : *study) {
+      const bool seen = std::any_of(rows.begin(), rows.end(), [&](const nlohmann::json& q) {
+        return same_setting(q.at("safety"), r.at("safety")) && same_setting(q.at("inertial_number"), r.at("inertial_number"));
+      });
+      if (!seen) rows.push_back({{"safety", r.at("safety")}, {"inertial_number", r.at("inertial_number")}, {"status", r.at("status")}, {"outcomes", r.at("outcomes")}});
+    }
   return rows;
 }
 
@@ -246,28 +407,36 @@ std::string lbm_stability_choice(const CalibrateInputs& in, const nlohmann::json
   return text;
 }
 
-/// The campaign's step against the short shears: the scatter between steps, the energy balance,
-/// and the runs that stopped.
-std::string dem_timestep_choice(const CalibrateInputs& in, const nlohmann::json& rows) {
-  std::string text = fmt::format("The campaign's shear ran at safety {:.2g} (Δt over the Rayleigh step of the smallest grain).", in.scene_safety);
-  double largest_within = 0, reference = 0, worst = 0, energy_low = 1e300, energy_high = 0;
+/// The campaign's setting of one DEM study against its most careful setting: each setting's effect
+/// beside the seed scatter, the cheapest setting within it, and what stopped.
+std::string dem_choice(const CalibrateInputs& in, const nlohmann::json& rows, const std::string& study) {
+  const bool safety = study == "safety";
+  const char* key = safety ? "safety" : "inertial_number";
+  const double campaign = safety ? in.scene_safety : in.scene_inertial_number;
+  const auto name = [&](double x) { return safety ? fmt::format("safety {:g}", x) : fmt::format("I = {:g}", x); };
+  std::string text = fmt::format("The campaign's shear ran at {} ({} seeds of one packing each).", name(campaign), in.settings.dem_seeds.size());
+  const auto ref = std::find_if(rows.begin(), rows.end(), [](const nlohmann::json& r) { return r.value("reference", false); });
+  if (ref == rows.end()) return text + " No setting ran on every seed: no reference.";
+  text += fmt::format(" Against the most careful, {} (seed scatter: peak ±{:.1f}%, residual ±{:.1f}%, dilation ±{:.1f}%):", name((*ref)[key]),
+                      100 * ref->value("peak_ratio_scatter", 0.0), 100 * ref->value("residual_ratio_scatter", 0.0), 100 * ref->value("dilation_scatter", 0.0));
+  double cheapest = 0;
+  bool campaign_within = false;
   for (const auto& r : rows) {
-    if (r.value("status", "") == "blow-up") {
-      text += fmt::format(" Safety {:g} stopped: {}.", r.value("safety", 0.0), r.value("reason", std::string("?")));
+    const double x = r[key];
+    if (r.value("reference", false)) continue;
+    if (!r.contains("largest_change")) {
+      text += fmt::format(" {} {} ({});", name(x), r.value("status", std::string("?")), r.value("outcomes", std::string()));
       continue;
     }
-    if (r.contains("largest_change") && r["largest_change"].get<double>() == 0 && reference == 0) reference = r.value("safety", 0.0);
-    if (r.value("within_1pct", false)) largest_within = std::max(largest_within, r.value("safety", 0.0));
-    worst = std::max(worst, r.value("largest_change", 0.0));
-    energy_low = std::min(energy_low, r.value("energy_error", 0.0)), energy_high = std::max(energy_high, r.value("energy_error", 0.0));
+    text += fmt::format(" {} changes peak {:+.1f}%, residual {:+.1f}%, dilation {:+.1f}% ({});", name(x), 100 * r.value("peak_ratio_change", 0.0),
+                        100 * r.value("residual_ratio_change", 0.0), 100 * r.value("dilation_change", 0.0),
+                        r.value("within_scatter", false) ? "within the scatter" : "beyond it");
+    if (r.value("within_scatter", false)) cheapest = std::max(cheapest, x);
+    if (same_setting(x, campaign)) campaign_within = r.value("within_scatter", false);
   }
-  if (reference > 0)
-    text += fmt::format(" Against safety {:g}, the largest change of peak or residual stress ratio or dilation is {:.1f}%{}; the energy balance closes to "
-                        "{:.1e}-{:.1e} of the work put in.",
-                        reference, 100 * worst,
-                        largest_within > reference ? fmt::format(" (the largest safety within 1%: {:g})", largest_within)
-                                                   : std::string(" (no larger safety within 1%: a shear's trajectory is chaotic, and another step is another run)"),
-                        energy_low, energy_high);
+  if (!text.empty() && text.back() == ';') text.back() = '.';
+  text += cheapest > 0 ? fmt::format(" The cheapest within the scatter: {}.", name(cheapest)) : std::string(" No cheaper setting within the scatter.");
+  if (!same_setting((*ref)[key], campaign)) text += campaign_within ? " The campaign's setting is within it." : " The campaign's setting is not within it.";
   return text;
 }
 
@@ -291,7 +460,8 @@ nlohmann::json choices(const CalibrateInputs& in, const nlohmann::json& out) {
                                  mm(in.lbm.voxel), 100 * l.value("k_change", 0.0), mm(f), mm(in.settings.lbm_size), l0.value("wall_s", 0.0) / std::max(l.value("wall_s", 1e-9), 1e-9),
                                  l.value("wall_s", 0.0), l0.value("wall_s", 0.0));
   c["lbm_stability"] = lbm_stability_choice(in, out["lbm_stability"]);
-  c["dem_timestep"] = dem_timestep_choice(in, out["dem_timestep"]);
+  c["dem_timestep"] = dem_choice(in, out["dem_timestep"], "safety");
+  c["dem_rate"] = dem_choice(in, out["dem_rate"], "rate");
   return c;
 }
 
@@ -302,14 +472,14 @@ nlohmann::json calibrate_summary(const CalibrateInputs& in, const std::function<
   if (!in.settings.on) return out;
   out["cell"] = {{"box", {in.cell_box.lo[0], in.cell_box.lo[1], in.cell_box.lo[2], in.cell_box.hi[0], in.cell_box.hi[1], in.cell_box.hi[2]}},
                  {"lbm_cube_edge", in.settings.lbm_size}, {"axis", std::string(1, static_cast<char>('x' + in.lbm.axis))}};
-  out["campaign"] = {{"voxel", in.lbm.voxel}, {"collision", in.lbm.collision}, {"tau", in.lbm.tau}, {"gradient", in.lbm.gradient}, {"safety", in.scene_safety}};
+  out["campaign"] = {{"voxel", in.lbm.voxel},         {"collision", in.lbm.collision}, {"tau", in.lbm.tau},
+                     {"gradient", in.lbm.gradient}, {"safety", in.scene_safety},     {"inertial_number", in.scene_inertial_number}};
   out["voxel_measures"] = voxel_rows(in, result_of);
   out["lbm_voxel"] = lbm_voxel_rows(in, result_of);
   out["lbm_stability"] = lbm_stability_rows(in, result_of);
-  out["dem_timestep"] = dem_rows(in, result_of);
-  nlohmann::json stability = nlohmann::json::array();
-  for (const auto& r : out["dem_timestep"]) stability.push_back({{"safety", r.value("safety", 0.0)}, {"status", r.value("status", "")}});
-  out["dem_stability"] = stability;
+  out["dem_timestep"] = sweep_rows(in, result_of, "safety");
+  out["dem_rate"] = sweep_rows(in, result_of, "rate");
+  out["dem_stability"] = stability_rows(out["dem_timestep"], out["dem_rate"]);
   out["choices"] = choices(in, out);
   return out;
 }

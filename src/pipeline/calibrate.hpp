@@ -12,9 +12,16 @@
 //                  pressure gradient, and over `gradients` at the campaign's τ: converged, not
 //                  converged within `stability_steps`, or diverged (the solver's own Mach/NaN stop),
 //                  and the k error against TRT at the campaign's τ and gradient;
-//  dem_timestep    a short shear (to `dem_strain`) of a `dem_size` box of the scene's grains at each
-//                  time-step safety: energy-balance error, peak and residual stress ratio, dilation,
-//                  wall time, each against the smallest step's (dem_stability: stable, drift or blow-up).
+//  dem_timestep    short shears (to `dem_strain`) of one `dem_size` box of the scene's grains per
+//                  seed of `dem_seeds`, compacted once and sheared at each time-step safety (at the
+//                  scene's inertial number): energy-balance error, peak and residual stress ratio,
+//                  dilation, wall time; per setting the mean over the seeds, the seeds' scatter, and
+//                  its change against the most careful setting (the smallest safety) as the mean of
+//                  the seeds' paired changes, within or beyond that setting's seed scatter;
+//  dem_rate        the same packings sheared at each inertial number (at the scene's safety),
+//                  against the smallest (the most quasi-static);
+//  dem_stability   every (safety, inertial number) run's outcome over the seeds: stable, energy
+//                  drift (balance error over 1%), servo did not settle, or blow-up.
 // Every list comes with the setting the campaign used and what it costs in accuracy ("choices").
 #include <array>
 #include <filesystem>
@@ -36,6 +43,8 @@ struct CalibrateSettings {
   std::vector<double> gradients{1e-6, 1e-5, 1e-4, 1e-3, 1e-2};  // lattice units (pressure gradient = body force density)
   long stability_steps = 20000;
   std::vector<double> safeties{0.15, 0.3, 0.45, 0.6, 0.8};
+  std::vector<double> inertial_numbers{2.5e-4, 5e-4, 1e-3, 2e-3};
+  std::vector<int> dem_seeds{1, 2, 3};  // one compacted packing each, sheared at every setting
   std::array<double, 3> dem_size{6e-3, 12e-3, 6e-3};  // m, the packing box of the short shears
   double dem_strain = 0.04;
 };
@@ -54,6 +63,7 @@ struct CalibrateInputs {
   std::vector<voxel::Sphere> spheres;  // the snapshot of the calibration cell
   voxel::Box cell_box, periodic_cell;  // the cell, and the snapshot's periodic box (x and z periodic)
   double scene_safety = 0.3;           // the shear run's step over the Rayleigh step
+  double scene_inertial_number = 1e-3; // the shear run's
   std::filesystem::path dem_dir;       // the short shears' run folders go here
   std::filesystem::path scene;         // the shear scene and its overrides: a short shear already in
   std::vector<std::string> overrides;  // dem_dir of the same scene is adopted, not rerun

@@ -1,6 +1,7 @@
 #include "pipeline/campaign_settings.hpp"
 
 #include <algorithm>
+#include <set>
 #include <cmath>
 #include <sstream>
 
@@ -77,6 +78,13 @@ void read_calibrate(const Reader& rd, const toml::table& t, CampaignSettings& c)
   if (!(steps >= 1) || steps != std::floor(steps)) rd.fail(*t.get("calibrate_stability_steps"), "'calibrate_stability_steps' must be a whole number >= 1");
   k.stability_steps = static_cast<long>(steps);
   k.safeties = checked_list(rd, t, "calibrate_safeties", k.safeties, [](double x) { return x > 0 && x <= 1; }, "time-step safety factors in (0, 1]");
+  k.inertial_numbers = checked_list(rd, t, "calibrate_inertial_numbers", k.inertial_numbers, [](double x) { return x > 0 && x <= 0.1; },
+                                    "inertial numbers in (0, 0.1] (quasi-static: <= 1e-3)");
+  const std::vector<double> seeds = checked_list(rd, t, "calibrate_dem_seeds", std::vector<double>(k.dem_seeds.begin(), k.dem_seeds.end()),
+                                                 [](double x) { return x >= 1 && x == std::floor(x) && x < 2e9; }, "whole-number seeds >= 1");
+  if (seeds.empty() || std::set<double>(seeds.begin(), seeds.end()).size() != seeds.size())
+    rd.fail(*t.get("calibrate_dem_seeds"), "'calibrate_dem_seeds' must hold one or more different seeds");
+  k.dem_seeds.assign(seeds.begin(), seeds.end());
   const std::vector<double> size = checked_list(rd, t, "calibrate_dem_size", {k.dem_size[0], k.dem_size[1], k.dem_size[2]}, [](double x) { return x > 0; },
                                                 "three positive lengths (m)");
   if (size.size() != 3) rd.fail(*t.get("calibrate_dem_size"), "'calibrate_dem_size' must hold three lengths x, y, z (m)");
@@ -97,7 +105,7 @@ CampaignSettings load_campaign_settings(const std::filesystem::path& scene, cons
   const toml::table& t = node ? *node->as_table() : empty;
   rd.only_keys(t, "campaign", {"strains", "voxel", "axes", "collision", "tau", "boundary", "tolerance", "max_steps", "refine", "kc_space", "jobs", "rev_strains", "rev_points", "block", "block_strains", "block_axes", "crosschecks",
                                "calibrate", "calibrate_voxels", "calibrate_lbm_size", "calibrate_taus", "calibrate_gradients", "calibrate_stability_steps",
-                               "calibrate_safeties", "calibrate_dem_size", "calibrate_dem_strain"});
+                               "calibrate_safeties", "calibrate_inertial_numbers", "calibrate_dem_seeds", "calibrate_dem_size", "calibrate_dem_strain"});
   c.strains = number_list(rd, t, "strains", c.strains);
   check_strains(rd, root, t, c.strains);
   c.voxel = rd.number(t, "voxel").value_or(c.voxel);

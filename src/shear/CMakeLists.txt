@@ -11,6 +11,7 @@ add_library(shearperm_shear
   history.cpp
   snapshot.cpp
   compact.cpp
+  profile_recorder.cpp
   shear_phase.cpp
   analyse.cpp
   experiment.cpp

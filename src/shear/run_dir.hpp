@@ -24,6 +24,7 @@ public:
   std::filesystem::path checkpoint() const { return root_ / "checkpoint.bin"; }
   std::filesystem::path history() const { return root_ / "history.csv"; }
   std::filesystem::path profiles() const { return root_ / "profiles.csv"; }
+  std::filesystem::path profile_history() const { return root_ / "profile_history.csv"; }
   std::filesystem::path fabric() const { return root_ / "fabric.csv"; }
   std::filesystem::path band() const { return root_ / "band.json"; }
   std::filesystem::path summary() const { return root_ / "summary.json"; }

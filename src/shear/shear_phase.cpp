@@ -20,6 +20,7 @@
 #include "shear/history.hpp"
 #include "shear/experiment.hpp"
 #include "shear/phases.hpp"
+#include "shear/profile_recorder.hpp"
 #include "shear/snapshot.hpp"
 #include "shear/time_loop.hpp"
 
@@ -28,13 +29,15 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// RUN/checkpoint.bin: magic, fingerprint, State, the shear driver's and the World's state. Format 2:
-// the World's state ends with the cell's stretch (format 1, before the compaction checkpoint, lacks it)
-const char* const kMagic = "SPSHEAR2";
+// RUN/checkpoint.bin: magic, fingerprint, State, the shear driver's and the World's state. Format 3:
+// the driver's state ends with the servo's wave speed and bulk density (format 2 lacks them; format 1,
+// before the compaction checkpoint, also the World's cell stretch)
+const char* const kMagic = "SPSHEAR3";
 const char* const kHint = "delete RUN/checkpoint.bin to shear again from RUN/packing.csv";
 
 struct State {
   std::uint64_t history_bytes = 0;
+  std::uint64_t profile_bytes = 0;  // of RUN/profile_history.csv (0: not recorded)
   std::int64_t next_snapshot = 0;
   double wall_before = 0;
 };
@@ -69,17 +72,35 @@ private:
   bool row_ = false;
 };
 
+/// RUN/profile_history.csv records (shear/profile_recorder.hpp), one every `every` steps (0: none).
+class ProfileRecorder : public Observer {
+public:
+  ProfileRecorder(const dem::SimpleShear& sh, std::string& text, long every, int slabs) : sh_(sh), text_(text), every_(every), slabs_(slabs) {}
+  void after_step(long step) override {
+    if (every_ > 0 && step % every_ == 0) text_ += profile_rows(sh_, slabs_);
+  }
+
+private:
+  const dem::SimpleShear& sh_;
+  std::string& text_;
+  long every_;
+  int slabs_;
+};
+
 /// A checkpoint after a row (so that no partial interval needs saving) once checkpoint_every steps
 /// have passed since the last, but not at the end.
 class ShearCheckpoint : public Observer {
 public:
-  ShearCheckpoint(const Experiment& x, const dem::SimpleShear& sh, const std::string& history, const State& state, const HistoryRecorder& rows, long every)
-      : x_(x), sh_(sh), history_(history), state_(state), rows_(rows), every_(every), last_(sh.shear_steps()) {}
+  ShearCheckpoint(const Experiment& x, const dem::SimpleShear& sh, const std::string& history, const std::string& profiles, const State& state,
+                  const HistoryRecorder& rows, long every)
+      : x_(x), sh_(sh), history_(history), profiles_(profiles), state_(state), rows_(rows), every_(every), last_(sh.shear_steps()) {}
   void after_step(long step) override {
     if (!rows_.wrote_row() || step - last_ < every_ || sh_.strain() >= x_.scene.final_strain) return;
     write_file_atomic(x_.run.history(), [&](std::ostream& os) { os << history_; });
+    if (!profiles_.empty()) write_file_atomic(x_.run.profile_history(), [&](std::ostream& os) { os << profiles_; });
     State s = state_;
     s.history_bytes = history_.size();
+    s.profile_bytes = profiles_.size();
     s.wall_before = rows_.wall();
     write_checkpoint(x_.run.checkpoint(), kMagic, x_.fingerprint, [&](std::ostream& os) {
       os.write(reinterpret_cast<const char*>(&s), sizeof s);
@@ -92,6 +113,7 @@ private:
   const Experiment& x_;
   const dem::SimpleShear& sh_;
   const std::string& history_;
+  const std::string& profiles_;
   const State& state_;
   const HistoryRecorder& rows_;
   long every_, last_;
@@ -107,8 +129,17 @@ std::unique_ptr<dem::SimpleShear> build_shear(const Experiment& x) {
   }
 }
 
-/// The state and history.csv's text as the checkpoint left them.
-State resume_from_checkpoint(const Experiment& x, dem::SimpleShear& sh, std::string& history) {
+/// The first `bytes` of `path` (a file the checkpoint recorded that many bytes of).
+std::string prefix_of(const fs::path& path, std::uint64_t bytes) {
+  std::string text(static_cast<std::size_t>(bytes), '\0');
+  std::ifstream in(path, std::ios::binary);
+  if (!in.read(text.data(), static_cast<std::streamsize>(bytes)))
+    throw InputError(path.string(), 0, "shorter than the checkpoint recorded", "delete the run directory to start afresh");
+  return text;
+}
+
+/// The state and the texts of history.csv and profile_history.csv as the checkpoint left them.
+State resume_from_checkpoint(const Experiment& x, dem::SimpleShear& sh, std::string& history, std::string& profiles) {
   State state;
   read_checkpoint(
       x.run.checkpoint(), kMagic, x.fingerprint,
@@ -117,23 +148,27 @@ State resume_from_checkpoint(const Experiment& x, dem::SimpleShear& sh, std::str
         sh.load(is);
       },
       kHint);
-  std::ifstream in(x.run.history(), std::ios::binary);
-  history.assign(static_cast<std::size_t>(state.history_bytes), '\0');
-  if (!in.read(history.data(), static_cast<std::streamsize>(state.history_bytes)))
-    throw InputError(x.run.history().string(), 0, "shorter than the checkpoint recorded", "delete the run directory to start afresh");
+  history = prefix_of(x.run.history(), state.history_bytes);
+  if (state.profile_bytes > 0) profiles = prefix_of(x.run.profile_history(), state.profile_bytes);
   return state;
 }
 
 /// Phase 3: the platens settle under the servo; the first row and the snapshot at strain 0.
 State settle(const Experiment& x, dem::SimpleShear& sh, std::string& history) {
   const dem::ShearScene& sc = x.scene;
-  if (!sh.settle(sc.settle_tolerance, sc.settle_hold, 50 * sc.settle_hold + 100000))
-    throw RuntimeError(sc.source + ": the vertical servo did not settle the platen; lower shear.servo_gain");
+  const dem::SettleResult settled = sh.settle(sc.settle_tolerance, sc.settle_hold, 50 * sc.settle_hold + 100000);
+  if (!settled.held)
+    throw RuntimeError(fmt::format("{}: the vertical servo did not settle the platen: σ_yy is {:+.2f}% off {:.0f} Pa after {:.3g} s ({} steps), "
+                                   "not within ±{:.2g}% for {} steps; {}",
+                                   sc.source, 100 * settled.error, sc.shear.vertical_stress, settled.time, settled.steps, 100 * sc.settle_tolerance,
+                                   sc.settle_hold,
+                                   sc.shear.servo == dem::ServoLaw::impedance ? "raise shear.servo_impedance_factor or shear.servo_integral_round_trips"
+                                                                              : "lower shear.servo_gain"));
   const std::string meta = "# vertical_stress: " + std::to_string(sc.shear.vertical_stress) + "\n# shear_rate: " + std::to_string(sc.shear.shear_rate) + "\n";
   IntervalMean start_row;
   history = meta + history_header() + history_row(sh, start_row, 0.0);
   write_snapshot(x.run, sh, 0.0, sc.psd.d50);
-  return State{0, 1, 0};
+  return State{0, 0, 1, 0};
 }
 
 /// Peak and residual strength from history.csv: φ = atan(τ/σ_yy) (the paper's 33.6° = atan(277/416)).
@@ -180,21 +215,25 @@ nlohmann::json settle_and_shear(Experiment& x, const nlohmann::json& compaction)
   const double rate_dt = sc.shear.shear_rate * sh.world().dt();  // strain per step
   const long history_every = sc.history_every > 0 ? sc.history_every : std::max(1L, std::lround(1e-3 / rate_dt));
   const long checkpoint_every = sc.checkpoint_every > 0 ? sc.checkpoint_every : std::max(1L, std::lround(1e-2 / rate_dt));
-  std::string history;
-  State state = x.resume && fs::exists(x.run.checkpoint()) ? resume_from_checkpoint(x, sh, history) : settle(x, sh, history);
+  std::string history, profiles;
+  State state = x.resume && fs::exists(x.run.checkpoint()) ? resume_from_checkpoint(x, sh, history, profiles) : settle(x, sh, history);
+  const int profile_slabs = sc.profile_slabs > 0 ? sc.profile_slabs : std::max(1, static_cast<int>(std::lround(sh.initial_height() / (2 * sc.psd.d50))));
+  if (sc.profile_every > 0 && profiles.empty()) profiles = profile_header();
 
   const auto loop_start = std::chrono::steady_clock::now();
   const long first_step = sh.world().steps();
   StabilityCheck stability(sh.world(), 1000, sc.source);
   HistoryRecorder rows(x, sh, history, state, history_every);
-  ShearCheckpoint checkpoint(x, sh, history, state, rows, checkpoint_every);
+  ProfileRecorder profile(sh, profiles, sc.profile_every, profile_slabs);
+  ShearCheckpoint checkpoint(x, sh, history, profiles, state, rows, checkpoint_every);
   ProgressLine progress(x.progress, 500, [&](long step) {
     return "shear: strain " + std::to_string(sh.strain()).substr(0, 6) + " of " + std::to_string(sc.final_strain).substr(0, 5) + ", step " + std::to_string(step);
   });
-  run_loop([&] { return sh.strain() >= sc.final_strain; }, [&] { sh.step(); return sh.shear_steps(); }, {&stability, &rows, &checkpoint, &progress});
+  run_loop([&] { return sh.strain() >= sc.final_strain; }, [&] { sh.step(); return sh.shear_steps(); }, {&stability, &rows, &profile, &checkpoint, &progress});
   x.progress.done();
   const double loop_s = seconds_since(loop_start);
   write_file_atomic(x.run.history(), [&](std::ostream& os) { os << history; });
+  if (!profiles.empty()) write_file_atomic(x.run.profile_history(), [&](std::ostream& os) { os << profiles; });
   const long steps_run = sh.world().steps() - first_step;
   const std::string scene_text = dem::shear_scene_text(sc.source, x.overrides);
   return {{"scene", sc.source},
@@ -205,6 +244,12 @@ nlohmann::json settle_and_shear(Experiment& x, const nlohmann::json& compaction)
           {"inertial_number", sc.inertial_number},
           {"shear_rate", sc.shear.shear_rate},
           {"initial_height", sh.initial_height()},
+          {"servo",
+           {{"law", sc.shear.servo == dem::ServoLaw::impedance ? "impedance" : "step_fraction"},
+            {"wave_speed", sh.wave_speed()},
+            {"impedance", sh.impedance()},
+            {"servo_impedance", sh.servo_impedance()},
+            {"round_trip_s", sh.wave_speed() > 0 ? 2 * sh.height() / sh.wave_speed() : 0.0}}},
           {"final_strain", sh.strain()},
           {"shear_steps", sh.shear_steps()},
           {"strength", strength(x.run.history(), sc.final_strain)},

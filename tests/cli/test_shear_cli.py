@@ -57,6 +57,7 @@ expect_failure("unknown section", GOOD + "\n[output]\nevery = 3\n", "unknown key
 expect_failure("no material", GOOD.replace("[material]", "[materials]"), "material")
 expect_failure("syntax error", GOOD.replace("[shear]", "[shear"), ".toml:")
 expect_failure("bad override", GOOD, "--set", extra=("--set", "nodot=3"))
+expect_failure("unknown servo law", GOOD.replace("inertial_number", 'servo = "stiff"\ninertial_number'), "servo must be")
 
 failures.extend(one_line_failure("micro without snapshots", run("micro", work), "snapshots"))
 
@@ -105,6 +106,16 @@ else:
     for name in ("profiles.csv", "fabric.csv"):
         if not os.path.exists(os.path.join(out, name)):
             failures.append(f"missing {name}")
+    # an impedance servo too soft to settle at the step is refused when the shear is set up, on the
+    # compacted packing (resumed from it), with one line, exit 2 and no summary
+    soft = os.path.join(work, "soft_servo")
+    os.makedirs(soft)
+    for name in ("compaction.json", "packing.csv", "scene.json", "sparse.csv"):
+        shutil.copy(os.path.join(out, name), soft)
+    failures.extend(one_line_failure("soft servo", run("shear", small, "-o", soft, "--resume", "--set", "shear.servo_impedance_factor=1e-4"),
+                                     "raise shear.servo_impedance_factor"))
+    if os.path.exists(os.path.join(soft, "summary.json")):
+        failures.append("soft servo: a summary.json was written")
     # `shearperm micro` on the run reproduces the band of the shear run
     res = run("micro", out, "--from", "0.04", "--to", "0.06")
     if res.returncode != 0 or abs(json.loads(res.stdout)["strain_to"] - 0.06) > 1e-3:

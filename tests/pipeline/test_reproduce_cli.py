@@ -105,7 +105,7 @@ failures.extend(block_problems(out, 4))
 # the campaign's tau and gradient is the campaign's own solve again (bit for bit: k_error exactly 0);
 # dt = safety x the Rayleigh step, so the two short shears' steps are in the ratio of their safeties
 cal = json.load(open(os.path.join(out, "calibrate.json")))
-for key in ("voxel_measures", "lbm_voxel", "lbm_stability", "dem_timestep", "dem_stability", "choices", "campaign"):
+for key in ("voxel_measures", "lbm_voxel", "lbm_stability", "dem_timestep", "dem_rate", "dem_stability", "choices", "campaign"):
     if not cal.get(key):
         failures.append(f"calibrate.json has no {key}")
 if cal.get("voxel_measures"):
@@ -120,10 +120,34 @@ if len(stability) != 8 or any(r["status"] not in ("converged", "not converged", 
         or not own or any(r.get("k_error") != 0 for r in own):
     failures.append(f"calibrate lbm_stability: {stability}")
 dem = {r["safety"]: r for r in cal.get("dem_timestep", [])}
-if set(dem) != {0.3, 0.6} or any(r["status"] not in ("stable", "energy drift", "blow-up") for r in dem.values()):
+STATUSES = ("stable", "energy drift", "servo did not settle", "blow-up")
+if set(dem) != {0.3, 0.6} or any(r["status"] not in STATUSES for r in dem.values()):
     failures.append(f"calibrate dem_timestep: {cal.get('dem_timestep')}")
 elif all("dt" in r for r in dem.values()) and abs(dem[0.6]["dt"] / dem[0.3]["dt"] - 2) > 1e-12:
     failures.append(f"calibrate dem_timestep: dt {dem[0.3]['dt']} and {dem[0.6]['dt']} not in the ratio 0.6 / 0.3")
+rate = {r["inertial_number"]: r for r in cal.get("dem_rate", [])}
+if set(rate) != {2e-3, 4e-3} or any(r["status"] not in STATUSES for r in rate.values()):
+    failures.append(f"calibrate dem_rate: {cal.get('dem_rate')}")
+# the scene's own setting (safety 0.3, I = 2e-3) is one run a seed in both studies, each study's
+# reference: the same measures and, against itself, changes of exactly 0
+elif "peak_ratio" in dem.get(0.3, {}) and "peak_ratio" in rate[2e-3]:
+    for key in ("peak_ratio", "residual_ratio", "dilation", "peak_ratio_std"):
+        if dem[0.3][key] != rate[2e-3][key]:
+            failures.append(f"calibrate: safety 0.3 and I = 2e-3 are one run, but their {key} differ: {dem[0.3][key]} and {rate[2e-3][key]}")
+    for row in (dem[0.3], rate[2e-3]):
+        if not row.get("reference") or any(row.get(k + "_change") != 0 for k in ("peak_ratio", "residual_ratio", "dilation")):
+            failures.append(f"calibrate: the reference row is not its own reference: {row}")
+# one packing a seed: every run of a seed sheared the same compacted packing (its compaction record),
+# and the two seeds' packings differ
+runs_dir = os.path.join(out, "jobs", "calibrate", "dem_runs")
+packings = {}
+for seed in ("seed_1", "seed_2"):
+    for run in sorted(os.listdir(os.path.join(runs_dir, seed))) if os.path.isdir(os.path.join(runs_dir, seed)) else []:
+        summary = os.path.join(runs_dir, seed, run, "summary.json")
+        if os.path.isfile(summary):
+            packings.setdefault(seed, []).append(json.dumps(json.load(open(summary))["compaction"], sort_keys=True))
+if len(packings) != 2 or any(len(v) != 3 or len(set(v)) != 1 for v in packings.values()) or packings["seed_1"][0] == packings["seed_2"][0]:
+    failures.append(f"calibrate: not three runs of one packing per seed, two seeds' packings different: {dict((k, len(v)) for k, v in packings.items())} runs")
 fields = sorted(os.listdir(os.path.join(out, "fields"))) if os.path.isdir(os.path.join(out, "fields")) else []
 if len(fields) != 2 or not all(f.endswith(".vti") for f in fields):
     failures.append(f"fields/: {fields} (the band and host cells' velocity fields)")

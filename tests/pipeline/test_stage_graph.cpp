@@ -151,6 +151,8 @@ TEST(StageGraph, AParameterChangeRerunsTheStagesThatReadItAndTheirDownstream) {
       {"campaign.calibrate_gradients", {"calibrate"}},
       {"campaign.calibrate_stability_steps", {"calibrate"}},
       {"campaign.calibrate_safeties", {"calibrate"}},
+      {"campaign.calibrate_inertial_numbers", {"calibrate"}},
+      {"campaign.calibrate_dem_seeds", {"calibrate"}},
       {"campaign.calibrate_dem_size", {"calibrate"}},
       {"campaign.calibrate_dem_strain", {"calibrate"}},
       {"campaign.jobs", {}},

@@ -24,7 +24,9 @@ from yade_test_setup import setup  # noqa: E402
 
 binary, here, root, work = setup("shear")
 run = os.path.join(work, "run")
-sets = ['run.tangential="mindlin"', "shear.strain=0.06",
+# the step_fraction servo: the YADE script emulates that law (the impedance law's Voigt modulus would
+# cost YADE's Python a sweep of every interaction every 20 steps)
+sets = ['run.tangential="mindlin"', 'shear.servo="step_fraction"', "shear.strain=0.06",
         "compaction.gas_rate=400", "compaction.inertial_number=4e-3", "compaction.max_kinetic_to_elastic=1e-4"]
 
 t0 = time.time()

@@ -24,8 +24,8 @@ def study_rows(c, key):
 
 COLLISION_COLOR = {"trt": "tab:blue", "bgk": "tab:red"}
 LBM_STATUS = ["converged", "not converged", "diverged"]
-DEM_STATUS = ["stable", "energy drift", "blow-up"]
-DEM_STATUS_COLOR = {"stable": "tab:green", "energy drift": "tab:orange", "blow-up": "tab:red"}
+DEM_STATUS = ["stable", "energy drift", "servo did not settle", "blow-up"]
+DEM_STATUS_COLOR = {"stable": "tab:green", "energy drift": "tab:orange", "servo did not settle": "tab:brown", "blow-up": "tab:red"}
 CAMPAIGN = dict(color="tab:purple", ls="--", lw=1.3, zorder=4)
 BOTTOM = 0.04  # where a failed run's cross sits, as a fraction of the axis height
 
@@ -85,9 +85,10 @@ def percent_symlog(ax, linthresh=1.0):
 def campaign_settings(c, cal):
     """The settings the campaign's own runs used: calibrate.json "campaign", else what other files tell (voxel
     from rev.csv, safety = dt / critical_step of shear/summary.json, collision, τ and gradient from the
-    lbm_stability choice text). {voxel, tau, gradient, collision, safety, inferred: [what was inferred]}."""
+    lbm_stability choice text; the inertial number from summary.json). {voxel, tau, gradient, collision, safety,
+    inertial_number, inferred: [what was inferred]}."""
     given = cal.get("campaign") if isinstance(cal.get("campaign"), dict) else {}
-    s = {k: num(given.get(k)) for k in ("voxel", "tau", "gradient", "safety")}
+    s = {k: num(given.get(k)) for k in ("voxel", "tau", "gradient", "safety", "inertial_number")}
     s["collision"] = str(given["collision"]).lower() if isinstance(given.get("collision"), str) else None
     inferred = []
     if s["voxel"] is None and rev_voxel(c) is not None:
@@ -97,6 +98,9 @@ def campaign_settings(c, cal):
     if s["safety"] is None and dt and crit:
         s["safety"] = dt / crit
         inferred.append("safety from shear/summary.json dt / critical_step")
+    if s["inertial_number"] is None and num(c.summary.get("inertial_number")) is not None:
+        s["inertial_number"] = num(c.summary.get("inertial_number"))
+        inferred.append("inertial number from shear/summary.json")
     choices = cal.get("choices") if isinstance(cal.get("choices"), dict) else {}
     text = choices.get("lbm_stability") if isinstance(choices.get("lbm_stability"), str) else ""
     m = re.search(r"\b(TRT|BGK)\b at τ = ([0-9.eE+-]*[0-9]).*?gradient of ([0-9.eE+-]*[0-9])", text)

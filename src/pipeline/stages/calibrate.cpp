@@ -1,7 +1,9 @@
 // The calibrate stage: speed against accuracy and stability on the campaign's own grains
 // (pipeline/calibrate.hpp): voxel and LBM studies on the middle band cell at the last strain, and
-// short shears of the scene's grains at several time-step safeties.
+// short shears of the scene's grains, one packing per seed, at several time-step safeties and
+// inertial numbers.
 #include "core/atomic_file.hpp"
+#include "dem/shear_scene.hpp"
 #include "pipeline/calibrate.hpp"
 #include "pipeline/stages/common.hpp"
 
@@ -22,11 +24,11 @@ CalibrateInputs calibrate_inputs(const Context& c, bool with_grains) {
   in.dem_dir = c.request.out / "jobs" / "calibrate" / "dem_runs";
   in.scene = c.request.scene;
   in.overrides = shear_overrides(c.request.overrides);
+  const dem::ShearScene scene = dem::load_shear_scene(in.scene, in.overrides);
+  in.scene_safety = scene.settings.safety, in.scene_inertial_number = scene.inertial_number;
   if (with_grains) {
     Snapshot snap = read_snapshot(c.run, s.strains.back());
     in.spheres = std::move(snap.spheres), in.periodic_cell = snap.box;
-    const nlohmann::json summary = read_json(c.run / "summary.json");
-    in.scene_safety = summary.at("dt").get<double>() / summary.at("critical_step").get<double>();
   }
   return in;
 }
@@ -44,7 +46,8 @@ Stage calibrate_stage() {
               {"core", "voxel", "lbm", "dem", "micro", "shear", "particles_io", "pipeline/calibrate", "stages/calibrate"}, {"calibrate.json"}};
   d.parameters.insert(d.parameters.end(), {"scene", "campaign.voxel", "campaign.axes", "campaign.strains", "campaign.calibrate", "campaign.calibrate_voxels",
                                            "campaign.calibrate_lbm_size", "campaign.calibrate_taus", "campaign.calibrate_gradients",
-                                           "campaign.calibrate_stability_steps", "campaign.calibrate_safeties", "campaign.calibrate_dem_size",
+                                           "campaign.calibrate_stability_steps", "campaign.calibrate_safeties", "campaign.calibrate_inertial_numbers",
+                                           "campaign.calibrate_dem_seeds", "campaign.calibrate_dem_size",
                                            "campaign.calibrate_dem_strain"});
   return {d, [](Context& c) {
             const CalibrateInputs plan = calibrate_inputs(c, false);

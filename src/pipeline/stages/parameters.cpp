@@ -54,6 +54,8 @@ std::map<std::string, std::string> campaign_parameters(const CampaignSettings& s
           {"campaign.calibrate_gradients", numbers(k.gradients)},
           {"campaign.calibrate_stability_steps", std::to_string(k.stability_steps)},
           {"campaign.calibrate_safeties", numbers(k.safeties)},
+          {"campaign.calibrate_inertial_numbers", numbers(k.inertial_numbers)},
+          {"campaign.calibrate_dem_seeds", numbers(std::vector<double>(k.dem_seeds.begin(), k.dem_seeds.end()))},
           {"campaign.calibrate_dem_size", numbers({k.dem_size[0], k.dem_size[1], k.dem_size[2]})},
           {"campaign.calibrate_dem_strain", number(k.dem_strain)}};
 }
