@@ -42,7 +42,9 @@ calibrate.json (written by the calibrate stage; every list present is charted an
                   peak_ratio_std, residual_ratio_std, dilation_std (the seeds' scatter), peak_ratio_change,
                   residual_ratio_change, dilation_change (mean paired change against the reference),
                   peak_ratio_scatter, residual_ratio_scatter, dilation_scatter (the reference's relative
-                  scatter), largest_change, within_scatter, reference, runs: [the seeds' rows]}]; a row stopped
+                  scatter s), peak_ratio_bound, residual_ratio_bound, dilation_bound (2 s √(2/n): what chance
+                  alone moves a mean of n paired changes by), largest_change, within_scatter (every change
+                  within its bound), reference, runs: [the seeds' rows]}]; a row stopped
                   on every seed has no measures, its reason and runs
   dem_rate        the same over the inertial number
   dem_stability   [{safety, inertial_number, status, outcomes}]

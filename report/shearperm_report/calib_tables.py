@@ -9,10 +9,10 @@ DEM_SWEEP_COLUMNS = [("safety", "safety (–)", 1), ("inertial_number", "I (–)
                      ("peak_ratio", "peak τ/σ (–)", 1), ("peak_ratio_std", "± seeds", 1), ("peak_strain", "peak strain (%)", 100),
                      ("residual_ratio", "residual τ/σ (–)", 1), ("residual_ratio_std", "± seeds", 1),
                      ("dilation", "dilation (%)", 100), ("dilation_std", "± seeds (%)", 100),
-                     ("peak_ratio_change", "Δ peak (%)", 100), ("peak_ratio_scatter", "scatter (%)", 100),
-                     ("residual_ratio_change", "Δ residual (%)", 100), ("residual_ratio_scatter", "scatter (%)", 100),
-                     ("dilation_change", "Δ dilation (%)", 100), ("dilation_scatter", "scatter (%)", 100),
-                     ("within_scatter", "within scatter", None), ("reference", "reference", None),
+                     ("peak_ratio_change", "Δ peak (%)", 100), ("peak_ratio_bound", "± chance (%)", 100),
+                     ("residual_ratio_change", "Δ residual (%)", 100), ("residual_ratio_bound", "± chance (%)", 100),
+                     ("dilation_change", "Δ dilation (%)", 100), ("dilation_bound", "± chance (%)", 100),
+                     ("within_scatter", "within chance", None), ("reference", "reference", None),
                      ("servo_error", "servo error (%)", 100), ("steps", "steps", 1), ("wall_s", "wall (s)", 1),
                      ("reason", "reason", None)]
 CALIB_COLUMNS = {  # study -> [(key, header, scale: None for text)]; keys not named follow, CALIB_HIDDEN left out
@@ -33,7 +33,8 @@ CALIB_COLUMNS = {  # study -> [(key, header, scale: None for text)]; keys not na
     "dem_stability": [("safety", "safety (–)", 1), ("inertial_number", "I (–)", 1), ("status", "status", None),
                       ("outcomes", "seeds' outcomes", None)],
 }
-CALIB_HIDDEN = {"voxels", "fluid_nodes", "grains", "runs", "seeds", "largest_change"}  # sizes of the run, said in the captions or of no use here
+CALIB_HIDDEN = {"voxels", "fluid_nodes", "grains", "runs", "seeds", "largest_change", "peak_ratio_scatter", "residual_ratio_scatter",
+                "dilation_scatter"}  # the scatters: in the choice text and the error bars  # sizes of the run, said in the captions or of no use here
 CALIB_STATUS = {"converged": "ok", "stable": "ok", "diverged": "bad", "blow-up": "bad", "servo did not settle": "bad"}
 
 

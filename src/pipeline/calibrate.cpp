@@ -306,7 +306,8 @@ double std_of(const std::vector<double>& v) {
 /// One row per setting of the study ("safety" or "rate"): the seeds' runs, their means and scatter;
 /// against the most careful setting (the first whose every seed has measures), each measure's
 /// change as the mean of the seeds' paired relative changes, and whether every change lies within
-/// that setting's seed scatter (its relative standard deviation).
+/// what chance alone gives: two standard errors of a difference of two n-seed means, 2 s √(2/n),
+/// s the most careful setting's relative seed scatter.
 nlohmann::json sweep_rows(const CalibrateInputs& in, const std::function<nlohmann::json(const std::string&)>& result_of, const std::string& study) {
   const std::size_t settings = study == "safety" ? in.settings.safeties.size() : in.settings.inertial_numbers.size();
   std::vector<std::vector<nlohmann::json>> runs(settings);
@@ -354,11 +355,15 @@ nlohmann::json sweep_rows(const CalibrateInputs& in, const std::function<nlohman
         for (std::size_t seed = 0; seed < runs[k].size(); ++seed)
           if (measured(runs[k][seed])) paired.push_back(relative(runs[k][seed].value(key, 0.0), runs[ref][seed].value(key, 0.0)));
         for (const auto& r : runs[ref]) reference.push_back(r.value(key, 0.0));
+        // a shear is chaotic: another setting is another trajectory, so with no effect at all the mean
+        // of n paired changes still scatters by ~ scatter √(2/n); within: inside two of those
         const double change = mean_of(paired), scatter = std_of(reference) / std::abs(mean_of(reference));
+        const double bound = 2 * scatter * std::sqrt(2.0 / static_cast<double>(std::max<std::size_t>(1, paired.size())));
         row[std::string(key) + "_change"] = change;
         row[std::string(key) + "_scatter"] = scatter;
+        row[std::string(key) + "_bound"] = bound;
         largest = std::max(largest, std::abs(change));
-        within = within && std::abs(change) <= scatter;
+        within = within && std::abs(change) <= bound;
       }
       row["largest_change"] = largest;
       row["within_scatter"] = within && row["status"] == "stable";
@@ -417,8 +422,11 @@ std::string dem_choice(const CalibrateInputs& in, const nlohmann::json& rows, co
   std::string text = fmt::format("The campaign's shear ran at {} ({} seeds of one packing each).", name(campaign), in.settings.dem_seeds.size());
   const auto ref = std::find_if(rows.begin(), rows.end(), [](const nlohmann::json& r) { return r.value("reference", false); });
   if (ref == rows.end()) return text + " No setting ran on every seed: no reference.";
-  text += fmt::format(" Against the most careful, {} (seed scatter: peak ±{:.1f}%, residual ±{:.1f}%, dilation ±{:.1f}%):", name((*ref)[key]),
-                      100 * ref->value("peak_ratio_scatter", 0.0), 100 * ref->value("residual_ratio_scatter", 0.0), 100 * ref->value("dilation_scatter", 0.0));
+  text += fmt::format(" Against the most careful, {} (seed scatter: peak ±{:.1f}%, residual ±{:.1f}%, dilation ±{:.1f}%; chance alone moves a"
+                      " mean of the seeds' changes by up to ±{:.1f}%, ±{:.1f}%, ±{:.1f}%):",
+                      name((*ref)[key]), 100 * ref->value("peak_ratio_scatter", 0.0), 100 * ref->value("residual_ratio_scatter", 0.0),
+                      100 * ref->value("dilation_scatter", 0.0), 100 * ref->value("peak_ratio_bound", 0.0), 100 * ref->value("residual_ratio_bound", 0.0),
+                      100 * ref->value("dilation_bound", 0.0));
   double cheapest = 0;
   bool campaign_within = false;
   for (const auto& r : rows) {
@@ -430,12 +438,12 @@ std::string dem_choice(const CalibrateInputs& in, const nlohmann::json& rows, co
     }
     text += fmt::format(" {} changes peak {:+.1f}%, residual {:+.1f}%, dilation {:+.1f}% ({});", name(x), 100 * r.value("peak_ratio_change", 0.0),
                         100 * r.value("residual_ratio_change", 0.0), 100 * r.value("dilation_change", 0.0),
-                        r.value("within_scatter", false) ? "within the scatter" : "beyond it");
+                        r.value("within_scatter", false) ? "within chance" : "beyond it");
     if (r.value("within_scatter", false)) cheapest = std::max(cheapest, x);
     if (same_setting(x, campaign)) campaign_within = r.value("within_scatter", false);
   }
   if (!text.empty() && text.back() == ';') text.back() = '.';
-  text += cheapest > 0 ? fmt::format(" The cheapest within the scatter: {}.", name(cheapest)) : std::string(" No cheaper setting within the scatter.");
+  text += cheapest > 0 ? fmt::format(" The cheapest within chance: {}.", name(cheapest)) : std::string(" No cheaper setting within chance.");
   if (!same_setting((*ref)[key], campaign)) text += campaign_within ? " The campaign's setting is within it." : " The campaign's setting is not within it.";
   return text;
 }

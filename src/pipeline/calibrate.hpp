@@ -17,7 +17,9 @@
 //                  scene's inertial number): energy-balance error, peak and residual stress ratio,
 //                  dilation, wall time; per setting the mean over the seeds, the seeds' scatter, and
 //                  its change against the most careful setting (the smallest safety) as the mean of
-//                  the seeds' paired changes, within or beyond that setting's seed scatter;
+//                  the seeds' paired changes, within or beyond what chance alone gives (two
+//                  standard errors of a difference of two n-seed means, 2 s √(2/n), s that
+//                  setting's relative seed scatter);
 //  dem_rate        the same packings sheared at each inertial number (at the scene's safety),
 //                  against the smallest (the most quasi-static);
 //  dem_stability   every (safety, inertial number) run's outcome over the seeds: stable, energy

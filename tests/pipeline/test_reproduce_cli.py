@@ -142,8 +142,8 @@ elif "peak_ratio" in dem.get(0.3, {}) and "peak_ratio" in rate[2e-3]:
 runs_dir = os.path.join(out, "jobs", "calibrate", "dem_runs")
 packings = {}
 for seed in ("seed_1", "seed_2"):
-    for run in sorted(os.listdir(os.path.join(runs_dir, seed))) if os.path.isdir(os.path.join(runs_dir, seed)) else []:
-        summary = os.path.join(runs_dir, seed, run, "summary.json")
+    for run_name in sorted(os.listdir(os.path.join(runs_dir, seed))) if os.path.isdir(os.path.join(runs_dir, seed)) else []:
+        summary = os.path.join(runs_dir, seed, run_name, "summary.json")
         if os.path.isfile(summary):
             packings.setdefault(seed, []).append(json.dumps(json.load(open(summary))["compaction"], sort_keys=True))
 if len(packings) != 2 or any(len(v) != 3 or len(set(v)) != 1 for v in packings.values()) or packings["seed_1"][0] == packings["seed_2"][0]:

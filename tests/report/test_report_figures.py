@@ -259,10 +259,26 @@ def check_calib_dem_timestep(fig):
     same(fig.axes[2].get_lines()[0].get_ydata(), [100 * r["dilation"] for r in rows], "DEM time step dilation")
 
 
+def check_calib_dem_rate(fig):
+    rows = calib("dem_rate", "inertial_number")
+    same(fig.axes[0].get_lines()[0].get_ydata(), [100 * r["energy_error"] for r in rows], "DEM rate energy error")
+    same(fig.axes[1].get_lines()[0].get_ydata(), [r["peak_ratio"] for r in rows], "DEM rate peak ratio")
+    same(fig.axes[2].get_lines()[0].get_ydata(), [100 * r["dilation"] for r in rows], "DEM rate dilation")
+    # the seeds' scatter as error bars: the peak ratio's bar spans mean ± its std
+    bars = [c for c in fig.axes[1].collections if len(c.get_segments()) == len(rows)]
+    if not bars:
+        fail("DEM rate: no error bars of the seeds' scatter")
+    else:
+        spans = sorted(float(seg[1][1] - seg[0][1]) for seg in bars[0].get_segments())
+        same(spans, sorted(2 * r["peak_ratio_std"] for r in rows), "DEM rate peak ratio scatter")
+
+
 def check_calib_dem_stability(fig):
     rows = calib("dem_stability", "safety")
-    plotted = sorted(float(x) for ln in fig.axes[0].get_lines() if ln.get_marker() in ("o", "x") for x in ln.get_xdata())
-    same(plotted, sorted(r["safety"] for r in rows), "DEM stability safeties")
+    points = sorted((float(x), float(y)) for ln in fig.axes[0].get_lines() if ln.get_marker() in ("o", "x")
+                    for x, y in zip(ln.get_xdata(), ln.get_ydata()))
+    same([p[0] for p in points], sorted(r["safety"] for r in rows), "DEM stability safeties")
+    same(sorted(p[1] for p in points), sorted(r["inertial_number"] for r in rows), "DEM stability inertial numbers")
 
 
 CHECKS = {}  # figure module -> its check_ function above (fig03_strength -> check_fig03)
@@ -403,6 +419,7 @@ INJECT = {  # figure -> (mutation, file, stage the note must name)
     "calib_lbm_voxel": (set_json("calibrate.json", ["lbm_voxel", 1, "k_change"], float("nan")), "calibrate.json", "calibrate"),
     "calib_lbm_stability": (set_json("calibrate.json", ["lbm_stability", 0, "k_error"], float("nan")), "calibrate.json", "calibrate"),
     "calib_dem_timestep": (set_json("calibrate.json", ["dem_timestep", 1, "energy_error"], None), "calibrate.json", "calibrate"),
+    "calib_dem_rate": (set_json("calibrate.json", ["dem_rate", 1, "energy_error"], None), "calibrate.json", "calibrate"),
     "calib_dem_stability": (remove("calibrate.json"), "calibrate.json", "calibrate"),
 }
 for m in figures.ALL:

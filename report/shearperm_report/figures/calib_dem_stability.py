@@ -24,6 +24,7 @@ def draw(c):
         a.annotate(str(r.get("outcomes", "")), (fnan(r.get("safety")), fnan(r.get("inertial_number"))), xytext=(6, 4),
                    textcoords="offset points", fontsize=7, color="0.3")
     a.set_yscale("log")
+    a.margins(x=0.12, y=0.15)
     mark_campaign(a, camp["safety"])
     if camp.get("inertial_number") is not None:
         a.axhline(camp["inertial_number"], color="tab:purple", ls="--", lw=1.3, zorder=4)

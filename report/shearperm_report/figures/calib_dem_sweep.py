@@ -1,6 +1,7 @@
 """What the two DEM studies of calibrate.json draw alike (dem_timestep over the safety, dem_rate over the inertial
 number): each setting's mean over the seeds, with the seeds' scatter as error bars."""
 import matplotlib.lines
+import matplotlib.ticker
 import numpy as np
 
 from ..common import fmt, fnan, num
@@ -37,8 +38,11 @@ def draw_sweep(c, study, xkey, xlabel, campaign, log_x=False):
                            mfc=None if line == "-" else "none", mew=1.5, ls="none")
         plot_failed(a, failed, color=DEM_STATUS_COLOR["blow-up"])
         mark_campaign(a, camp.get(campaign))
-        if log_x:
+        if log_x:  # ticks at the settings run, written plainly (the minor log labels overlap)
             a.set_xscale("log")
+            a.set_xticks([x for x in s if np.isfinite(x)])
+            a.xaxis.set_major_formatter(matplotlib.ticker.FormatStrFormatter("%g"))
+            a.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
         a.set_xlabel(xlabel)
         a.set_ylabel(ylabel)
         a.grid(alpha=0.3)
