@@ -314,6 +314,12 @@ bad_strain = os.path.join(work, "bad_strain.toml")
 open(bad_strain, "w").write(open(scene).read().replace("strains = [0.0, 0.04]", "strains = [0.0, 0.03]"))
 expect_bad("strain not a snapshot", ["reproduce", bad_strain, "-o", os.path.join(work, "bad2")], "not a snapshot")
 expect_bad("only without inputs", ["reproduce", scene, "-o", os.path.join(work, "empty"), "--only", "perm"], "--only perm")
+expect_bad("repeated calibrate seed", ["reproduce", scene, "-o", os.path.join(work, "bad3"), "--set", "campaign.calibrate_dem_seeds=[1, 1]"],
+           "calibrate_dem_seeds")
+expect_bad("calibrate seed not whole", ["reproduce", scene, "-o", os.path.join(work, "bad4"), "--set", "campaign.calibrate_dem_seeds=[1.5]"],
+           "calibrate_dem_seeds")
+expect_bad("calibrate inertial number", ["reproduce", scene, "-o", os.path.join(work, "bad5"), "--set", "campaign.calibrate_inertial_numbers=[0.0]"],
+           "calibrate_inertial_numbers")
 
 shutil.rmtree(work, ignore_errors=True)
 if failures:
