@@ -26,7 +26,7 @@ binary=$build/bin/shearperm
 FILES=(
   stages.json results.json provenance.json
   cells.csv cells.json upscale.csv anisotropy.csv block.csv kc.json rev.csv crosschecks.json calibrate.json
-  shear/history.csv shear/profiles.csv shear/fabric.csv shear/summary.json shear/band.json
+  shear/history.csv shear/profiles.csv shear/profile_history.csv shear/fabric.csv shear/summary.json shear/band.json
   shear/scene.json shear/compaction.json
   fields/c01_s0.040_y.vti
 )

@@ -20,7 +20,7 @@ REQUIRED = {  # file under OUT/ -> the stage that writes it (stages.json: writte
     "upscale.csv": "upscale", "anisotropy.csv": "upscale", "kc.json": "kc", "rev.csv": "rev",
     "block.csv": "block", "crosschecks.json": "crosschecks", "results.json": "results", "stages.json": None,
 }
-OPTIONAL = {"cells.json": "band", "shear/scene.json": "shear", "shear/compaction.json": "shear",
+OPTIONAL = {"cells.json": "band", "shear/scene.json": "shear", "shear/compaction.json": "shear", "shear/profile_history.csv": "shear",
             "provenance.json": None, "calibrate.json": "calibrate", "fields/*.vti": "rev"}
 FILES = {**REQUIRED, **OPTIONAL}
 COLUMNS = {  # CSV -> the columns the report reads (a file without one of them is refused, exit 2)
@@ -34,6 +34,8 @@ COLUMNS = {  # CSV -> the columns the report reads (a file without one of them i
     "anisotropy.csv": ["strain", "zone", "anisotropy_mean"],
     "block.csv": ["strain", "axis", "k_block"],  # header only when the campaign's block = false
     "rev.csv": ["cell", "zone", "strain", "axis", "edge_voxels", "edge_m", "edge_fraction", "normalized_dissipation"],
+    # optional (the shear writes it with run.profile_every), checked when present
+    "shear/profile_history.csv": ["step", "time", "strain", "platen_sigma_yy", "slab", "y", "sigma_yy"],
 }
 JSON_FILES = ["stages.json", "results.json", "kc.json", "crosschecks.json", "shear/summary.json", "shear/band.json"]
 
@@ -184,7 +186,10 @@ def load_campaign(out):
     if not c.graph_outputs and "cells" not in table and "perm" in table:
         c.graph_outputs["cells.csv"] = "perm"  # an older campaign: its perm stage wrote cells.csv
     for rel in COLUMNS:
-        setattr(c, Path(rel).stem, load_csv(out, rel, c.stage_of(rel)))
+        if rel in REQUIRED:
+            setattr(c, Path(rel).stem, load_csv(out, rel, c.stage_of(rel)))
+    waves = "shear/profile_history.csv"
+    c.profile_history = load_csv(out, waves, c.stage_of(waves)) if (out / waves).is_file() else None
     c.cells_json = load_json(out, "cells.json", optional=True)
     c.scene = load_json(out, "shear/scene.json", optional=True)
     c.provenance = load_json(out, "provenance.json", optional=True)

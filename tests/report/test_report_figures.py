@@ -259,6 +259,19 @@ def check_calib_dem_timestep(fig):
     same(fig.axes[2].get_lines()[0].get_ydata(), [100 * r["dilation"] for r in rows], "DEM time step dilation")
 
 
+def check_shear(fig):
+    """shear_waves: the right panel's amplitude is each slab's σ_yy std over the second half of the strain, / σ*,
+    recomputed here from the fixture's CSV."""
+    with open(fixture / "shear" / "profile_history.csv") as f:
+        rows = list(csv.DictReader(f))
+    slabs = 1 + max(int(r["slab"]) for r in rows)
+    strain = np.array([float(r["strain"]) for r in rows]).reshape(-1, slabs)[:, 0]
+    sigma = np.array([float(r["sigma_yy"]) for r in rows]).reshape(-1, slabs)
+    target = float(next(l for l in open(fixture / "shear" / "history.csv") if l.startswith("# vertical_stress:")).split(":")[1])
+    keep = strain >= 0.5 * strain.max()
+    same(fig.axes[1].get_lines()[0].get_xdata(), sigma[keep].std(axis=0) / target, "shear waves: slab amplitude")
+
+
 def check_calib_dem_rate(fig):
     rows = calib("dem_rate", "inertial_number")
     same(fig.axes[0].get_lines()[0].get_ydata(), [100 * r["energy_error"] for r in rows], "DEM rate energy error")
@@ -419,6 +432,7 @@ INJECT = {  # figure -> (mutation, file, stage the note must name)
     "calib_lbm_voxel": (set_json("calibrate.json", ["lbm_voxel", 1, "k_change"], float("nan")), "calibrate.json", "calibrate"),
     "calib_lbm_stability": (set_json("calibrate.json", ["lbm_stability", 0, "k_error"], float("nan")), "calibrate.json", "calibrate"),
     "calib_dem_timestep": (set_json("calibrate.json", ["dem_timestep", 1, "energy_error"], None), "calibrate.json", "calibrate"),
+    "shear_waves": (set_csv("shear/profile_history.csv", "sigma_yy", "nan", 3), "shear/profile_history.csv", "shear"),
     "calib_dem_rate": (set_json("calibrate.json", ["dem_rate", 1, "energy_error"], None), "calibrate.json", "calibrate"),
     "calib_dem_stability": (remove("calibrate.json"), "calibrate.json", "calibrate"),
 }

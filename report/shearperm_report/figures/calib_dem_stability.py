@@ -1,8 +1,9 @@
 """calibrate.json dem_stability: DEM stability map."""
+import matplotlib.lines
+
 from ..common import fnan
 from ..style import bottom_legend, new_fig
 from .calib_common import DEM_STATUS, DEM_STATUS_COLOR, calib_rows, campaign_handle, campaign_settings, mark_campaign, study_rows
-import matplotlib.lines
 
 SECTION, NUMBER, FILE, TITLE = "Speed against accuracy", None, "calib_dem_stability.png", "DEM stability"
 STUDY = "dem_stability"
