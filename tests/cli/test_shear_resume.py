@@ -1,5 +1,6 @@
 """`shearperm shear --resume`: a run killed once a checkpoint exists and continued writes the same
-history (wall time aside) and the same snapshot files as an uninterrupted run, and removes its checkpoint.
+history (wall time aside), the same profile_history.csv and the same snapshot files as an
+uninterrupted run, and removes its checkpoint.
 On a 565-grain box cut from tests/shear/small.toml with looser compaction stopping tests (the
 resume path does not depend on how well the packing is relaxed, and three full compactions of the
 small scene would cost minutes). Run by ctest with the shearperm binary as argument."""
@@ -20,7 +21,7 @@ env = dict(os.environ, OMP_NUM_THREADS="1")
 box = ("--set", "packing.size=[6e-3,10e-3,6e-3]",
        "--set", "compaction.max_unbalanced=1e-2", "--set", "compaction.max_kinetic_to_elastic=1e-4",
        "--set", "compaction.hold_steps=200",
-       "--set", "shear.strain=0.03", "--set", "run.checkpoint_every=2000")
+       "--set", "shear.strain=0.03", "--set", "run.checkpoint_every=2000", "--set", "run.profile_every=250")
 
 
 def run(*args):
@@ -46,6 +47,10 @@ else:
         a, b = history(os.path.join(ref, "history.csv")), history(os.path.join(killed, "history.csv"))
         if a != b:
             failures.append(f"resumed history differs ({len(a)} vs {len(b)} rows)")
+        waves = [open(os.path.join(d, "profile_history.csv"), "rb").read() if os.path.exists(os.path.join(d, "profile_history.csv")) else b""
+                 for d in (ref, killed)]
+        if not waves[0] or waves[0] != waves[1]:
+            failures.append(f"resumed profile_history.csv differs or is empty ({len(waves[0])} and {len(waves[1])} bytes)")
         names = sorted(os.listdir(os.path.join(ref, "snapshots")))
         if names != sorted(os.listdir(os.path.join(killed, "snapshots"))) or not names:
             failures.append(f"resumed run wrote other snapshot files than the uninterrupted one ({len(names)} there)")
