@@ -59,6 +59,9 @@ SimpleShear::SimpleShear(const Particles& grains, std::vector<Material> material
   const auto& r = world_.particles().radius;
   step_cap_ = 0.01 * *std::min_element(r.begin(), r.end());
   free_grains_ = static_cast<std::size_t>(std::count(platen_.begin(), platen_.end(), Platen::none));
+  const Particles& p = world_.particles();
+  for (std::size_t k = 0; k < p.size(); ++k)
+    if (platen_[world_.original_index(k)] == Platen::none) free_mass_ += p.mass[k];
   update_stiffness();
   const double per_step = stiffness_ * world_.dt() / (area() * servo_impedance());
   if (settings_.servo == ServoLaw::impedance && !(per_step < 1))
@@ -81,7 +84,7 @@ void SimpleShear::update_stiffness() {
   // normal springs (Voigt; the tangential springs left out), V = A H.
   const Particles& p = world_.particles();
   stiffness_ = 0;
-  double modulus_sum = 0, free_mass = 0;
+  double modulus_sum = 0;
   world_.contacts(contacts_);
   for (const World::Contact& c : contacts_) {
     const Platen pi = platen_[static_cast<std::size_t>(c.i)], pj = platen_[static_cast<std::size_t>(c.j)];
@@ -92,10 +95,8 @@ void SimpleShear::update_stiffness() {
     if ((pi == Platen::top) != (pj == Platen::top)) stiffness_ += kn * ny * ny;
     if (pi == Platen::none && pj == Platen::none) modulus_sum += kn * length * length * ny * ny * ny * ny;
   }
-  for (std::size_t k = 0; k < p.size(); ++k)
-    if (platen_[world_.original_index(k)] == Platen::none) free_mass += p.mass[k];
   const double volume = area() * height();
-  bulk_density_ = free_mass / volume;
+  bulk_density_ = free_mass_ / volume;
   wave_speed_ = bulk_density_ > 0 ? std::sqrt(modulus_sum / volume / bulk_density_) : 0.0;
 }
 
@@ -112,11 +113,10 @@ double SimpleShear::servo_speed(double error) {
   // steady speed a dilating sample needs (a proportional servo alone lags a constant dilation rate
   // by v dt K / (α A), 6% of σ_yy on the small test scene). Written as a displacement per step, as
   // before the impedance law, so that its runs repeat bit for bit.
-  const double step_cap = step_cap_;
-  const double correction = stiffness_ > 0 ? error * area() / stiffness_ : -step_cap;
-  integral_speed_ = std::clamp(integral_speed_ + settings_.servo_gain * settings_.integral_fraction * correction / dt, -step_cap / dt, step_cap / dt);
-  const double dy = stiffness_ > 0 ? settings_.servo_gain * correction + integral_speed_ * dt : -step_cap;
-  return std::clamp(dy, -step_cap, step_cap) / dt;
+  const double correction = stiffness_ > 0 ? error * area() / stiffness_ : -step_cap_;
+  integral_speed_ = std::clamp(integral_speed_ + settings_.servo_gain * settings_.integral_fraction * correction / dt, -cap, cap);
+  const double dy = stiffness_ > 0 ? settings_.servo_gain * correction + integral_speed_ * dt : -step_cap_;
+  return std::clamp(dy, -step_cap_, step_cap_) / dt;
 }
 
 void SimpleShear::apply_servo(double speed_x) {

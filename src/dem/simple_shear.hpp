@@ -32,6 +32,8 @@
 namespace shearperm::dem {
 
 enum class ServoLaw : std::uint8_t { impedance, step_fraction };
+/// The law's name in scene files and records: "impedance" or "step_fraction".
+inline const char* name_of(ServoLaw law) { return law == ServoLaw::impedance ? "impedance" : "step_fraction"; }
 
 struct ShearSettings {
   double vertical_stress = 416e3;  // σ_yy held on the top platen, Pa (compression positive)
@@ -114,6 +116,7 @@ class SimpleShear {
   std::size_t free_grains_ = 0;  // grains in neither platen
   Vec3 displacement_ = Vec3::Zero();  // of the top platen since the start of shear
   double stiffness_ = 0;              // K, N/m
+  double free_mass_ = 0;                       // kg, of the grains in neither platen (fixed)
   double wave_speed_ = 0, bulk_density_ = 0;  // c_p (m/s) and ρ_b (kg/m³) of the free grains
   std::vector<World::Contact> contacts_;  // update_stiffness' buffer, refilled (its capacity kept: no page faults)
   double integral_speed_ = 0;         // m/s, the servo's integral term

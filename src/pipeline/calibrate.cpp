@@ -115,21 +115,24 @@ nlohmann::json dem_measures(const fs::path& run, const DemPoint& p) {
           {"wall_s", s.at("wall_s")}};
 }
 
-/// A finished run in `run` of this very scene with `extra` overrides (the LBM settings changed, not the DEM's).
-bool same_run(const CalibrateInputs& in, const fs::path& run, const std::vector<std::string>& extra) {
-  std::ifstream f(shear::RunDir(run).summary());
-  if (!f) return false;
-  const nlohmann::json s = nlohmann::json::parse(f, nullptr, false);
-  std::vector<std::string> all = in.overrides;
-  all.insert(all.end(), extra.begin(), extra.end());
-  return s.is_object() && fs::exists(shear::RunDir(run).history()) && s.value("scene_fingerprint", "") == fingerprint_of(shear_scene_text(in.scene, all));
-}
-
+/// The campaign's shear overrides followed by `extra`.
 std::vector<std::string> with_overrides(const CalibrateInputs& in, const std::vector<std::string>& extra) {
   std::vector<std::string> all = in.overrides;
   all.insert(all.end(), extra.begin(), extra.end());
   return all;
 }
+
+/// A finished run in `run` of this very scene with `extra` overrides (the LBM settings changed, not the DEM's).
+bool same_run(const CalibrateInputs& in, const fs::path& run, const std::vector<std::string>& extra) {
+  std::ifstream f(shear::RunDir(run).summary());
+  if (!f) return false;
+  const nlohmann::json s = nlohmann::json::parse(f, nullptr, false);
+  return s.is_object() && fs::exists(shear::RunDir(run).history()) &&
+         s.value("scene_fingerprint", "") == fingerprint_of(shear_scene_text(in.scene, with_overrides(in, extra)));
+}
+
+fs::path seed_dir(const CalibrateInputs& in, int seed) { return in.dem_dir / fmt::format("seed_{}", seed); }
+fs::path packing_dir(const CalibrateInputs& in, int seed) { return seed_dir(in, seed) / "packing"; }
 
 std::vector<std::string> packing_overrides(const CalibrateInputs& in, int seed) {
   const auto& size = in.settings.dem_size;
@@ -137,33 +140,32 @@ std::vector<std::string> packing_overrides(const CalibrateInputs& in, int seed) 
           fmt::format("shear.strain={:.17g}", in.settings.dem_strain), fmt::format("shear.snapshot_every={:.17g}", in.settings.dem_strain)};
 }
 
-/// The seed's compacted packing (at the scene's own safety), made once: dem_dir/seed_S/packing,
-/// reused while its record names the same scene.
-fs::path seed_packing(const CalibrateInputs& in, int seed) {
-  const fs::path dir = in.dem_dir / fmt::format("seed_{}", seed) / "packing";
+/// The seed's compacted packing (at the scene's own safety) in packing_dir, made once and reused
+/// while its record names the same scene.
+void seed_packing(const CalibrateInputs& in, int seed) {
+  const fs::path dir = packing_dir(in, seed);
   const std::vector<std::string> overrides = with_overrides(in, packing_overrides(in, seed));
   const std::string key = fingerprint_of(shear_scene_text(in.scene, overrides));
   const fs::path record = dir / "packing_scene.txt";
   std::ifstream old(record);
   std::string recorded;
-  if (old >> recorded && recorded == key && fs::exists(shear::RunDir(dir).packing())) return dir;
+  if (old >> recorded && recorded == key && fs::exists(shear::RunDir(dir).packing())) return;
   std::error_code ec;
   fs::remove_all(dir, ec);
   shear::run_experiment({in.scene, overrides, dir, false, true, true});
   write_file_atomic(record, [&](std::ostream& os) { os << key << "\n"; });
-  return dir;
 }
 
 /// One short shear: the seed's packing copied into its own folder, sheared at the point's
 /// settings; a stop is a result: "servo did not settle" or "blow-up" with the message.
 nlohmann::json dem_run(const CalibrateInputs& in, const DemPoint& p, std::once_flag& packed) {
-  const fs::path run = in.dem_dir / fmt::format("seed_{}", p.seed) / fmt::format("safety_{:g}_inertial_{:g}", p.safety, p.inertial_number);
+  const fs::path run = seed_dir(in, p.seed) / fmt::format("safety_{:g}_inertial_{:g}", p.safety, p.inertial_number);
   std::vector<std::string> extra = packing_overrides(in, p.seed);
   extra.insert(extra.end(), {fmt::format("run.safety={:.17g}", p.safety), fmt::format("shear.inertial_number={:.17g}", p.inertial_number)});
   try {
     if (!same_run(in, run, extra)) {
       std::call_once(packed, [&] { seed_packing(in, p.seed); });
-      const fs::path packing = in.dem_dir / fmt::format("seed_{}", p.seed) / "packing";
+      const fs::path packing = packing_dir(in, p.seed);
       std::error_code ec;
       fs::remove_all(run, ec);
       fs::create_directories(run);
@@ -315,13 +317,14 @@ nlohmann::json sweep_rows(const CalibrateInputs& in, const std::function<nlohman
     const std::vector<DemPoint> points = sweep_points(in, study, seed);
     for (std::size_t k = 0; k < settings; ++k) runs[k].push_back(result_of(dem_key(points[k])));
   }
+  const std::vector<DemPoint> first_seed = sweep_points(in, study, in.settings.dem_seeds.front());
   const auto measured = [](const nlohmann::json& r) { return r.contains("peak_ratio"); };
   std::size_t ref = settings;
   for (std::size_t k = 0; k < settings && ref == settings; ++k)
     if (std::all_of(runs[k].begin(), runs[k].end(), measured)) ref = k;
   nlohmann::json rows = nlohmann::json::array();
   for (std::size_t k = 0; k < settings; ++k) {
-    const DemPoint setting = sweep_points(in, study, 1)[k];
+    const DemPoint& setting = first_seed[k];
     nlohmann::json row = {{"safety", setting.safety}, {"inertial_number", setting.inertial_number}, {"seeds", runs[k].size()}, {"status", worst_status(runs[k])}};
     std::map<std::string, int> outcomes;
     for (const auto& r : runs[k]) ++outcomes[r.value("status", std::string("?"))];

@@ -34,7 +34,7 @@ nlohmann::json resolved_scene(const dem::ShearScene& sc, const std::vector<std::
           {"shear", {{"vertical_stress", sh.vertical_stress}, {"inertial_number", sc.inertial_number}, {"shear_rate", sh.shear_rate},
                      {"strain", sc.final_strain}, {"platen_thickness", sh.platen_thickness}, {"snapshot_every", sc.snapshot_every},
                      {"ramp_strain", sh.ramp_strain},
-                     {"servo", sh.servo == dem::ServoLaw::impedance ? "impedance" : "step_fraction"}, {"servo_impedance_factor", sh.impedance_factor},
+                     {"servo", dem::name_of(sh.servo)}, {"servo_impedance_factor", sh.impedance_factor},
                      {"servo_integral_round_trips", sh.integral_round_trips}, {"servo_gain", sh.servo_gain}, {"integral_fraction", sh.integral_fraction},
                      {"stiffness_every", sh.stiffness_every}, {"settle_tolerance", sc.settle_tolerance}, {"settle_hold", sc.settle_hold}}},
           {"run", {{"dt", dt}, {"safety", st.safety}, {"tangential", name_of(st.tangential)}, {"damping_components", components},

@@ -245,7 +245,7 @@ nlohmann::json settle_and_shear(Experiment& x, const nlohmann::json& compaction)
           {"shear_rate", sc.shear.shear_rate},
           {"initial_height", sh.initial_height()},
           {"servo",
-           {{"law", sc.shear.servo == dem::ServoLaw::impedance ? "impedance" : "step_fraction"},
+           {{"law", dem::name_of(sc.shear.servo)},
             {"wave_speed", sh.wave_speed()},
             {"impedance", sh.impedance()},
             {"servo_impedance", sh.servo_impedance()},

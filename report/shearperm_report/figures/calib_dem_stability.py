@@ -1,7 +1,8 @@
 """calibrate.json dem_stability: DEM stability map."""
 import matplotlib.lines
+import matplotlib.ticker
 
-from ..common import fnan
+from ..common import fnan, num
 from ..style import bottom_legend, new_fig
 from .calib_common import DEM_STATUS, DEM_STATUS_COLOR, calib_rows, campaign_handle, campaign_settings, mark_campaign, study_rows
 
@@ -26,6 +27,10 @@ def draw(c):
                    textcoords="offset points", fontsize=7, color="0.3")
     a.set_yscale("log")
     a.margins(x=0.12, y=0.15)
+    levels = sorted({num(r.get("inertial_number")) for r in rows} - {None})
+    a.set_yticks(levels)  # the inertial numbers run, written plainly (a log axis labels only its decades)
+    a.yaxis.set_major_formatter(matplotlib.ticker.FormatStrFormatter("%g"))
+    a.yaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
     mark_campaign(a, camp["safety"])
     if camp.get("inertial_number") is not None:
         a.axhline(camp["inertial_number"], color="tab:purple", ls="--", lw=1.3, zorder=4)
