@@ -6,6 +6,8 @@ written when the scene sets run.profile_every) and prints one JSON object:
 
   history   - over the strain window: mean, standard deviation and range of Eq. 3's sigma_yy and of
               the platen's sigma_yy; the dominant period of Eq. 3's sigma_yy (FFT of the rows);
+              the same of |sigma_xy| and the stress ratio, and how much of sigma_yy's swing follows
+              the shear stress's (their correlation; the part that does not follow);
   profiles  - over the same window: the dominant period of the slab-mean sigma_yy, its amplitude
               per slab (the mode shape: near zero at a stress-held platen, largest at the fixed
               one for a quarter-wave mode), the time-mean profile, its spread, linear trend and
@@ -62,7 +64,19 @@ def history_part(h, lo, hi):
     w = (h["strain"] >= lo) & (h["strain"] <= hi)
     out = {"rows": int(w.sum()), "sigma_yy": stats(h["sigma_yy"][w]), "platen_sigma_yy": stats(h["platen_sigma_yy"][w])}
     out["sigma_yy_period_s"] = dominant_period(h["time"][w], h["sigma_yy"][w])
+    out.update(stick_slip(h["sigma_yy"][w], np.abs(h["sigma_xy"][w]), h["stress_ratio"][w]))
     return out
+
+
+def stick_slip(syy, abs_sxy, ratio):
+    """How much of sigma_yy's swing follows the shear stress's: a velocity-driven band loads and
+    slips, |sigma_xy| rises and drops, and the dilatancy it carries pushes sigma_yy with it. The part
+    of sigma_yy's relative std that does not follow is std * sqrt(1 - r^2), r their correlation
+    (the residual of the least-squares line of sigma_yy on |sigma_xy|)."""
+    r = float(np.corrcoef(syy, abs_sxy)[0, 1])
+    return {"abs_sigma_xy": stats(abs_sxy), "stress_ratio": stats(ratio),
+            "sigma_yy_follows_sigma_xy": {"correlation": r,
+                                          "unexplained_std_over_mean": float(np.std(syy) / np.mean(syy) * math.sqrt(max(0.0, 1 - r * r)))}}
 
 
 def profile_part(p, lo, hi, host_margin):

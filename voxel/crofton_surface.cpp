@@ -55,4 +55,35 @@ double crofton_surface_area(const Image& image) {
   return area_voxels * image.grid.dx * image.grid.dx;
 }
 
+CroftonRegion crofton_region(const Image& image) {
+  const VoxelGrid& g = image.grid;
+  // weight of index i along an axis of n voxels when that axis is shrunk: the trapezoid rule
+  const auto edge_weight = [](std::int64_t i, std::int64_t n) { return 1.0 - 0.5 * (i == 0) - 0.5 * (i == n - 1); };
+  // pore[m]: Σ over pore voxels of Π_{a in m} w_a, for every subset m (bit a) of shrunk axes
+  std::array<double, 8> pore{};
+  for (std::int64_t k = 0; k < g.n[2]; ++k)
+    for (std::int64_t j = 0; j < g.n[1]; ++j) {
+      const double wy = edge_weight(j, g.n[1]), wz = edge_weight(k, g.n[2]);
+      const std::uint8_t* row = &image.data[g.index(0, j, k)];
+      double inner = 0, ends = 0;  // Σ over the row's pore voxels of 1 and of w_x
+      for (std::int64_t i = 0; i < g.n[0]; ++i)
+        if (row[i] == kPore) inner += 1, ends += edge_weight(i, g.n[0]);
+      for (int m = 0; m < 8; ++m) pore[m] += ((m & 1) ? ends : inner) * ((m & 2) ? wy : 1.0) * ((m & 4) ? wz : 1.0);
+    }
+  CroftonRegion region;
+  const double v = g.voxel_volume();
+  for (const CroftonDirection& d : crofton_directions()) {
+    int m = 0;
+    double cells = 1;  // |R_d| in voxels
+    for (int a = 0; a < 3; ++a) {
+      const bool shrunk = d.step[a] != 0;
+      m |= shrunk << a;
+      cells *= static_cast<double>(g.n[a] - (shrunk ? 1 : 0));
+    }
+    region.volume += d.weight * cells * v;
+    region.pore_volume += d.weight * pore[m] * v;
+  }
+  return region;
+}
+
 }  // namespace shearperm::voxel

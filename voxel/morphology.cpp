@@ -18,7 +18,11 @@ PoreMeasures measure_pore_space(const Image& image) {
   m.euler_26 = euler_number(histogram, 26);
   m.surface_area = crofton_surface_area(image);
   m.pore_volume = m.porosity * static_cast<double>(m.voxels) * image.grid.voxel_volume();
-  m.surface_to_pore_volume = m.pore_volume > 0 ? m.surface_area / m.pore_volume : 0.0;
+  const CroftonRegion region = crofton_region(image);  // the area's own region: S/V without the border bias
+  m.region_volume = region.volume;
+  m.region_pore_volume = region.pore_volume;
+  m.surface_density = region.volume > 0 ? m.surface_area / region.volume : 0.0;
+  m.surface_to_pore_volume = region.pore_volume > 0 ? m.surface_area / region.pore_volume : 0.0;
   return m;
 }
 
@@ -34,6 +38,9 @@ nlohmann::json to_json(const PoreMeasures& m) {
       {"euler_26", m.euler_26},
       {"surface_area", m.surface_area},
       {"pore_volume", m.pore_volume},
+      {"region_volume", m.region_volume},
+      {"region_pore_volume", m.region_pore_volume},
+      {"surface_density", m.surface_density},
       {"surface_to_pore_volume", m.surface_to_pore_volume},
   };
 }

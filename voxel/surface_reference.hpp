@@ -37,6 +37,30 @@ SurfaceEstimate union_surface_area_cgal(const std::vector<Sphere>& spheres, cons
 
 bool cgal_available();
 
+struct VolumeEstimate {
+  double volume = 0;          // [m³]
+  double std_error = 0;       // [m³]: the binomial bound sqrt(p (1 - p) / N) |box|, above the stratified error
+  std::int64_t samples = 0;
+};
+
+/// Volume of the union of the balls inside `clip`, by stratified sampling: the box cut into
+/// `strata_per_axis`³ cells with one uniform point in each; deterministic for a seed. `spheres`
+/// must already hold the periodic copies that meet the box. Throws InputError for a box of no
+/// volume or strata_per_axis < 1.
+VolumeEstimate union_volume_monte_carlo(const std::vector<Sphere>& spheres, const Box& clip, int strata_per_axis, std::uint64_t seed);
+
+/// The pore measures of a cell taken from its spheres instead of an image: the exact-geometry
+/// counterparts of morph's porosity, surface area and S/V (the union's surface inside the box over
+/// the pore volume of the same box).
+struct SpherePoreMeasures {
+  double porosity = 0, porosity_std_error = 0;
+  double surface_area = 0, surface_area_std_error = 0;  // [m²]
+  double pore_volume = 0;                                // [m³]
+  double surface_to_pore_volume = 0, surface_to_pore_volume_std_error = 0;  // [1/m]
+};
+SpherePoreMeasures sphere_pore_measures(const std::vector<Sphere>& spheres, const Box& clip, std::int64_t samples_per_sphere,
+                                        int strata_per_axis, std::uint64_t seed);
+
 /// The box over which the Crofton estimate of an image with voxel size dx measures surface: the
 /// convex hull of the voxel centres, `box` shrunk by dx/2 on every side.
 Box voxel_centre_hull(const Box& box, double dx);
