@@ -13,7 +13,7 @@
 
 namespace shearperm::dem {
 
-Particles sparse_random_packing(const LogNormalPsd& psd, const PeriodicBox& cell, double solid_fraction, int material, double density,
+Particles sparse_random_packing(const GrainSizeDistribution& psd, const PeriodicBox& cell, double solid_fraction, int material, double density,
                                 std::uint64_t seed) {
   if (!(solid_fraction > 0 && solid_fraction <= 0.3)) throw std::invalid_argument("sparse packing: solid fraction must be in (0, 0.3]");
   for (int a = 0; a < 3; ++a)

@@ -18,7 +18,7 @@ namespace shearperm::dem {
 /// for a solid fraction outside (0, 0.3] (random placement jams above ~0.3) or a cell whose
 /// periodic lengths are not positive, std::runtime_error when a grain finds no free place in
 /// 100000 tries.
-Particles sparse_random_packing(const LogNormalPsd& psd, const PeriodicBox& cell, double solid_fraction, int material, double density,
+Particles sparse_random_packing(const GrainSizeDistribution& psd, const PeriodicBox& cell, double solid_fraction, int material, double density,
                                 std::uint64_t seed);
 
 /// The paper's isotropic, frictionless compaction (Sect. 2.1.2), in three phases:

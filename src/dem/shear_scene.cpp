@@ -23,11 +23,37 @@ const toml::table& section(const Reader& rd, const toml::table& root, const std:
   return *n->as_table();
 }
 
+/// [packing] gradation = [[d, percent passing by volume], ...], from 0% at the smallest grain to 100%.
+GradationCurve read_gradation(const Reader& rd, const toml::table& t) {
+  const toml::node& n = *t.get("gradation");
+  const toml::array* rows = n.as_array();
+  const std::string hint = "give [[d_m, percent_passing], ...] with d increasing, from 0 to 100 percent, e.g. [[0.5e-3, 0], [1e-3, 50], [1.6e-3, 100]]";
+  if (!rows) rd.fail(n, "'gradation' must be an array of [d, percent passing] pairs", hint);
+  std::vector<GradationCurve::Point> points;
+  for (const toml::node& row : *rows) {
+    const toml::array* pair = row.as_array();
+    const auto d = pair && pair->size() == 2 ? (*pair)[0].value<double>() : std::nullopt;
+    const auto passing = pair && pair->size() == 2 ? (*pair)[1].value<double>() : std::nullopt;
+    if (!d || !passing || !std::isfinite(*d) || !std::isfinite(*passing)) rd.fail(row, "each gradation point must be [d in m, percent passing]", hint);
+    points.push_back({*d, *passing});
+  }
+  try {
+    return GradationCurve(points);
+  } catch (const std::invalid_argument& e) {
+    rd.fail(n, std::string("impossible gradation curve: ") + e.what(), hint);
+  }
+}
+
 void read_packing(const Reader& rd, const toml::table& t, ShearScene& s) {
-  rd.only_keys(t, "packing", {"d50", "d10", "size", "sparse_solid_fraction", "expected_solid_fraction", "seed"});
-  const double d50 = rd.required(t, "d50", "packing"), d10 = rd.required(t, "d10", "packing");
-  if (!(d10 > 0 && d10 < d50)) rd.fail(*t.get("d10"), "impossible grain sizes: need 0 < d10 < d50", "the paper's sand: d50 = 1.0e-3, d10 = 0.754e-3");
-  s.psd = LogNormalPsd::from_d10(d50, d10);
+  rd.only_keys(t, "packing", {"d50", "d10", "gradation", "size", "sparse_solid_fraction", "expected_solid_fraction", "seed"});
+  if (t.get("gradation")) {
+    if (t.get("d50") || t.get("d10")) rd.fail(*t.get("gradation"), "[packing] takes either 'gradation' or 'd50' and 'd10', not both");
+    s.psd = read_gradation(rd, t);
+  } else {
+    const double d50 = rd.required(t, "d50", "packing"), d10 = rd.required(t, "d10", "packing");
+    if (!(d10 > 0 && d10 < d50)) rd.fail(*t.get("d10"), "impossible grain sizes: need 0 < d10 < d50", "the paper's sand: d50 = 1.0e-3, d10 = 0.754e-3");
+    s.psd = LogNormalPsd::from_d10(d50, d10);
+  }
   const auto size = rd.vector(t, "size");
   if (!size) rd.fail(t, "[packing] needs 'size' = [x, y, z] of the compacted assembly (m)");
   if (!(size->minCoeff() > 0)) rd.fail(*t.get("size"), "size must be positive along x, y and z");
@@ -71,7 +97,7 @@ void read_compaction(const Reader& rd, const toml::table& t, ShearScene& s) {
   c.relax_gain = rd.number(t, "relax_gain").value_or(c.relax_gain);
   if (!(c.relax_gain >= 0)) rd.fail(*t.get("relax_gain"), "relax_gain must be >= 0 (0: the cell is fixed while the grains relax)");
   // I = γ̇ d √(ρ/p) at the target stress (GDR MiDi 2004)
-  c.quasi_static_rate = s.compaction_inertial_number / (s.psd.d50 * std::sqrt(s.material.density / c.target_mean_stress));
+  c.quasi_static_rate = s.compaction_inertial_number / (s.psd.d50() * std::sqrt(s.material.density / c.target_mean_stress));
 }
 
 void read_shear(const Reader& rd, const toml::table& t, ShearScene& s) {
@@ -82,7 +108,7 @@ void read_shear(const Reader& rd, const toml::table& t, ShearScene& s) {
   s.inertial_number = positive(rd, t, "inertial_number", 1e-3);
   s.final_strain = positive(rd, t, "strain", 0.2);
   s.snapshot_every = positive(rd, t, "snapshot_every", 0.02);
-  sh.platen_thickness = positive(rd, t, "platen_thickness", 2 * s.psd.d50);
+  sh.platen_thickness = positive(rd, t, "platen_thickness", 2 * s.psd.d50());
   if (sh.platen_thickness > 0.25 * s.size[1]) rd.fail(t, "platen_thickness must be at most a quarter of the height");
   sh.ramp_strain = rd.number(t, "ramp_strain").value_or(sh.ramp_strain);
   if (sh.ramp_strain < 0) rd.fail(*t.get("ramp_strain"), "ramp_strain must be >= 0");
@@ -98,7 +124,7 @@ void read_shear(const Reader& rd, const toml::table& t, ShearScene& s) {
   s.settle_hold = static_cast<long>(positive(rd, t, "settle_hold", static_cast<double>(s.settle_hold)));
   s.settle_tolerance = positive(rd, t, "settle_tolerance", s.settle_tolerance);
   // I = γ̇ d √(ρ/p)  =>  γ̇ = I / (d50 √(ρ/σ_yy))
-  sh.shear_rate = s.inertial_number / (s.psd.d50 * std::sqrt(s.material.density / sh.vertical_stress));
+  sh.shear_rate = s.inertial_number / (s.psd.d50() * std::sqrt(s.material.density / sh.vertical_stress));
 }
 
 }  // namespace

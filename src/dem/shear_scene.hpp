@@ -2,7 +2,8 @@
 // Scenes of the simple shear test (`shearperm shear`, TOML, SI units). Keys:
 //   [material]   name, young | shear_modulus, poisson, density, friction, restitution | damping
 //                (the grains; compaction runs with friction 0, the shear with this friction)
-//   [packing]    d50, d10 (by volume), size = [x, y, z] of the compacted assembly (y the height),
+//   [packing]    d50, d10 (by volume; a log-normal), or gradation = [[d, percent passing by volume],
+//                ...] (a sieve curve, log-linear between points), size = [x, y, z] of the compacted assembly (y the height),
 //                sparse_solid_fraction (0.25), expected_solid_fraction (0.65: sizes the sparse cell), seed
 //   [compaction] mean_stress (416e3), gas_rate (200 1/s), quasi_static_from (0.60), inertial_number (1e-3),
 //                gain (20 1/s), max_unbalanced (1e-3), max_kinetic_to_elastic (1e-6), stress_tolerance (0.01),
@@ -30,7 +31,7 @@ namespace shearperm::dem {
 
 struct ShearScene {
   Material material;
-  LogNormalPsd psd;
+  GrainSizeDistribution psd;  // the D10/D50 log-normal or a sieve curve
   Vec3 size = Vec3::Zero();  // m
   double sparse_solid_fraction = 0.25, expected_solid_fraction = 0.65;
   std::uint64_t seed = 1;
@@ -53,7 +54,8 @@ struct ShearScene {
 };
 
 /// Throws shearperm::InputError "FILE:LINE: problem; hint" for a TOML error, an unknown section or
-/// key, a missing key, an impossible PSD (d10 >= d50 or <= 0), a stress <= 0, a non-positive size,
+/// key, a missing key, an impossible PSD (d10 >= d50 or <= 0; a gradation curve not increasing, not
+/// from 0 to 100%, with a size <= 0, or given beside d50/d10), a stress <= 0, a non-positive size,
 /// inertial number, strain or snapshot interval, a platen thickness over a quarter of the height,
 /// and a malformed --set override.
 ShearScene load_shear_scene(const std::filesystem::path& path, const std::vector<std::string>& overrides);

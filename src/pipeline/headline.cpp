@@ -40,6 +40,8 @@ const Tolerance kTable[] = {
     {"euler_26_max", "euler_26_max", -350, -150, "highest Euler number of any cell and strain (the paper's 'around -250')"},
     {"surface_to_pore_volume_min", "surface_to_pore_volume_min", 9e3, 11e3, "lowest surface / pore volume in 1/m (the paper's ~10 mm^-1 in the band)"},
     {"surface_to_pore_volume_max", "surface_to_pore_volume_max", 11.5e3, 13.5e3, "highest surface / pore volume in 1/m (the paper's ~12.5 mm^-1)"},
+    {"exact_surface_to_pore_volume_min", "surface_to_pore_volume_min", 9e3, 11e3, "lowest S/V in 1/m of the cells' spheres, exact geometry (what the voxel S/V estimates)"},
+    {"exact_surface_to_pore_volume_max", "surface_to_pore_volume_max", 11.5e3, 13.5e3, "highest S/V in 1/m of the cells' spheres, exact geometry"},
     {"mean_anisotropy_ky_over_kx", "mean_anisotropy_ky_over_kx", 0.8, 1.2, "mean k_y / k_x of the cells at the last strain (the paper: under 20% either way)"},
 };
 
@@ -144,6 +146,14 @@ nlohmann::json headline_results(const CampaignData& d) {
   rows.push_back(entry("euler_26_max", e_hi));
   rows.push_back(entry("surface_to_pore_volume_min", sv_lo));
   rows.push_back(entry("surface_to_pore_volume_max", sv_hi));
+  double exact_lo = 1e300, exact_hi = -1e300;
+  for (const auto& per_strain : d.spheres)
+    for (const auto& e : per_strain)
+      exact_lo = std::min(exact_lo, e.at("surface_to_pore_volume").get<double>()), exact_hi = std::max(exact_hi, e.at("surface_to_pore_volume").get<double>());
+  if (!d.spheres.empty()) {
+    rows.push_back(entry("exact_surface_to_pore_volume_min", exact_lo));
+    rows.push_back(entry("exact_surface_to_pore_volume_max", exact_hi));
+  }
   const auto kx = d.k.find({d.strains[last], 0});
   if (kx != d.k.end() && ky != d.k.end()) {
     std::vector<double> a;

@@ -22,6 +22,7 @@ struct CampaignData {
   std::vector<double> strains;
   std::vector<std::string> zones;                       // per cell
   std::vector<std::vector<nlohmann::json>> morph;       // [strain][cell]
+  std::vector<std::vector<nlohmann::json>> spheres;     // [strain][cell], the exact-geometry measures
   std::map<std::pair<double, int>, std::vector<double>> k;  // (strain, axis) -> k per cell
   std::filesystem::path upscale_csv, block_csv;
 };

@@ -78,7 +78,10 @@ dem::CompactionSettings settings_with_progress(Experiment& x) {
 nlohmann::json record(const Experiment& x, const dem::World& w, const dem::CompactionResult& r, double wall) {
   const dem::ShearScene& sc = x.scene;
   const PeriodicBox& b = w.box();
+  std::vector<double> diameters;
+  for (double r : w.particles().radius) diameters.push_back(2 * r);
   return {{"grains", w.particles().size()},
+          {"gradation", {{"distribution", to_json(summarize(sc.psd))}, {"sample", to_json(summarize_sample(diameters))}}},
           {"steps", r.steps},
           {"phase_steps", {{"gas", r.gas_steps}, {"approach", r.approach_steps}, {"relax", r.relax_steps}}},
           {"restrains", r.restrains},

@@ -36,5 +36,7 @@ nlohmann::json settle_and_shear(Experiment& x, const nlohmann::json& compaction)
 /// The scene as run, resolved (defaults, --set, derived rates, the time step `dt`): scene.json,
 /// for the cross-checking codes (yade_scripts/) and the record.
 nlohmann::json resolved_scene(const dem::ShearScene& sc, const std::vector<std::string>& overrides, double dt);
+/// D10 … Sauter diameter as JSON (m, m³; compaction.json "gradation").
+nlohmann::json to_json(const GradationSummary& s);
 
 }  // namespace shearperm::shear

@@ -8,7 +8,26 @@ namespace {
 
 const char* name_of(dem::TangentialModel m) { return m == dem::TangentialModel::mindlin ? "mindlin" : "thornton-randall"; }
 
+/// The log-normal's keys as before (d50, d10, sigma_ln), or the sieve curve's points.
+nlohmann::json packing_record(const dem::ShearScene& sc) {
+  nlohmann::json p{{"size", {sc.size[0], sc.size[1], sc.size[2]}}, {"sparse_solid_fraction", sc.sparse_solid_fraction}, {"seed", sc.seed}};
+  if (sc.psd.is_curve()) {
+    nlohmann::json curve = nlohmann::json::array();
+    for (const GradationCurve::Point& q : sc.psd.curve().points()) curve.push_back({q.d, q.passing});
+    p["gradation"] = curve;
+  } else {
+    const LogNormalPsd& l = sc.psd.log_normal();
+    p["d50"] = l.d50, p["d10"] = l.quantile_by_volume(0.1), p["sigma_ln"] = l.sigma_ln;
+  }
+  return p;
+}
+
 }  // namespace
+
+nlohmann::json to_json(const GradationSummary& s) {
+  return {{"d10", s.d10}, {"d30", s.d30}, {"d50", s.d50}, {"d60", s.d60}, {"cu", s.cu}, {"cc", s.cc}, {"d_min", s.d_min}, {"d_max", s.d_max},
+          {"mean_grain_volume", s.mean_grain_volume}, {"sauter_diameter", s.sauter_diameter}};
+}
 
 nlohmann::json resolved_scene(const dem::ShearScene& sc, const std::vector<std::string>& overrides, double dt) {
   const dem::Material& m = sc.material;
@@ -21,8 +40,7 @@ nlohmann::json resolved_scene(const dem::ShearScene& sc, const std::vector<std::
           {"threads", omp_get_max_threads()},
           {"material", {{"name", m.name}, {"shear_modulus", m.shear_modulus}, {"young", 2 * m.shear_modulus * (1 + m.poisson)}, {"poisson", m.poisson},
                         {"density", m.density}, {"friction", m.friction}, {"damping", m.damping}}},
-          {"packing", {{"d50", sc.psd.d50}, {"d10", sc.psd.quantile_by_volume(0.1)}, {"sigma_ln", sc.psd.sigma_ln}, {"size", {sc.size[0], sc.size[1], sc.size[2]}},
-                       {"sparse_solid_fraction", sc.sparse_solid_fraction}, {"seed", sc.seed}}},
+          {"packing", packing_record(sc)},
           {"compaction", {{"mean_stress", c.target_mean_stress}, {"gas_rate", c.gas_rate}, {"quasi_static_from", c.quasi_static_from},
                           {"inertial_number", sc.compaction_inertial_number}, {"quasi_static_rate", c.quasi_static_rate}, {"gain", c.gain},
                           {"max_unbalanced", c.max_unbalanced}, {"max_kinetic_to_elastic", c.max_kinetic_to_elastic},

@@ -56,7 +56,7 @@ public:
     const bool snapshot = sh_.strain() >= next - 1e-12 && next <= sc.final_strain + 1e-12;
     row_ = step % history_every_ == 0 || snapshot || sh_.strain() >= sc.final_strain;
     if (row_) history_ += history_row(sh_, interval_, wall());
-    if (snapshot) write_snapshot(x_.run, sh_, label(state_.next_snapshot++), sc.psd.d50);
+    if (snapshot) write_snapshot(x_.run, sh_, label(state_.next_snapshot++), sc.psd.d50());
   }
   bool wrote_row() const { return row_; }
   double wall() const { return state_.wall_before + seconds_since(x_.start); }
@@ -167,7 +167,7 @@ State settle(const Experiment& x, dem::SimpleShear& sh, std::string& history) {
   const std::string meta = "# vertical_stress: " + std::to_string(sc.shear.vertical_stress) + "\n# shear_rate: " + std::to_string(sc.shear.shear_rate) + "\n";
   IntervalMean start_row;
   history = meta + history_header() + history_row(sh, start_row, 0.0);
-  write_snapshot(x.run, sh, 0.0, sc.psd.d50);
+  write_snapshot(x.run, sh, 0.0, sc.psd.d50());
   return State{0, 0, 1, 0};
 }
 
@@ -217,7 +217,7 @@ nlohmann::json settle_and_shear(Experiment& x, const nlohmann::json& compaction)
   const long checkpoint_every = sc.checkpoint_every > 0 ? sc.checkpoint_every : std::max(1L, std::lround(1e-2 / rate_dt));
   std::string history, profiles;
   State state = x.resume && fs::exists(x.run.checkpoint()) ? resume_from_checkpoint(x, sh, history, profiles) : settle(x, sh, history);
-  const int profile_slabs = sc.profile_slabs > 0 ? sc.profile_slabs : std::max(1, static_cast<int>(std::lround(sh.initial_height() / (2 * sc.psd.d50))));
+  const int profile_slabs = sc.profile_slabs > 0 ? sc.profile_slabs : std::max(1, static_cast<int>(std::lround(sh.initial_height() / (2 * sc.psd.d50()))));
   if (sc.profile_every > 0 && profiles.empty()) profiles = profile_header();
 
   const auto loop_start = std::chrono::steady_clock::now();

@@ -51,6 +51,17 @@ def history(path):
 # bad scenes
 expect_failure("unknown key", GOOD.replace("seed = 3", "seed = 3\nsead = 4"), ".toml:15:")
 expect_failure("impossible psd", GOOD.replace("d10 = 0.754e-3", "d10 = 1.2e-3"), "d10 < d50")
+# sieve curves (one line naming the file, the line and the point): not increasing, not from 0 to 100%,
+# a size <= 0, beside d50/d10
+NO_LOGNORMAL = GOOD.replace("d50 = 1.0e-3\n", "").replace("d10 = 0.754e-3\n", "")
+for label, curve, mention in (("gradation decreasing sizes", "[[0.8e-3, 0], [0.6e-3, 50], [1.4e-3, 100]]", "point 1: the diameters must increase"),
+                              ("gradation passing falls", "[[0.6e-3, 0], [0.9e-3, 60], [1.1e-3, 40], [1.4e-3, 100]]", "point 2: the percent passing must not decrease"),
+                              ("gradation short of 100", "[[0.6e-3, 0], [1.4e-3, 90]]", "must end at 100%"),
+                              ("gradation not from 0", "[[0.6e-3, 5], [1.4e-3, 100]]", "must start at 0%"),
+                              ("gradation negative size", "[[-0.6e-3, 0], [1.4e-3, 100]]", "positive number of metres"),
+                              ("gradation not pairs", "[[0.6e-3, 0, 1], [1.4e-3, 100]]", "[d in m, percent passing]")):
+    expect_failure(label, NO_LOGNORMAL.replace("[packing]", f"[packing]\ngradation = {curve}"), mention)
+expect_failure("gradation beside d50", GOOD.replace("[packing]", "[packing]\ngradation = [[0.6e-3, 0], [1.4e-3, 100]]"), "either 'gradation' or 'd50'")
 expect_failure("zero stress", GOOD.replace("mean_stress = 416e3", "mean_stress = 0.0"), "must be positive")
 expect_failure("negative vertical stress", GOOD.replace("inertial_number", "vertical_stress = -1.0\ninertial_number"), "vertical_stress")
 expect_failure("unknown section", GOOD + "\n[output]\nevery = 3\n", "unknown key 'output'")

@@ -168,7 +168,9 @@ inline void check_scene(const dem::Scene& s, const dem::Scene& again) {
 inline void check_shear_scene(const dem::ShearScene& s, const dem::ShearScene& again) {
   check_material(s.material, "shear scene");
   require(finite(s.size) && s.size.minCoeff() > 0, "shear scene: a size that is not positive and finite was accepted");
-  require(finite(s.psd.d50) && s.psd.d50 > 0 && finite(s.psd.sigma_ln) && finite(s.psd.truncate), "shear scene: a bad PSD was accepted");
+  require(finite(s.psd.d50()) && s.psd.d50() > 0 && finite(s.psd.quantile_by_volume(0.1)) && s.psd.quantile_by_volume(0.1) > 0 &&
+              s.psd.quantile_by_volume(0.1) <= s.psd.d50(),
+          "shear scene: a bad PSD was accepted");
   for (const double v : {s.sparse_solid_fraction, s.expected_solid_fraction, s.inertial_number, s.compaction_inertial_number, s.final_strain,
                          s.snapshot_every, s.settle_tolerance, s.settings.dt, s.settings.safety, s.settings.skin, s.settings.mass_damping})
     require(finite(v), "shear scene: a non-finite number was accepted");

@@ -47,6 +47,8 @@ def headline_problems(out):
         "euler_26_max": max(float(r["euler_26"]) for r in rows),
         "surface_to_pore_volume_min": min(float(r["surface_to_pore_volume"]) for r in rows),
         "surface_to_pore_volume_max": max(float(r["surface_to_pore_volume"]) for r in rows),
+        "exact_surface_to_pore_volume_min": min(float(r["exact_surface_to_pore_volume"]) for r in rows),
+        "exact_surface_to_pore_volume_max": max(float(r["exact_surface_to_pore_volume"]) for r in rows),
         "mean_anisotropy_ky_over_kx": sum(aniso) / len(aniso),
     }
     for name, value in recomputed.items():
@@ -55,6 +57,16 @@ def headline_problems(out):
             failures.append(f"headline {name}: results.json {entry and entry['value']} against {value} recomputed from the files")
         elif entry["paper"] is not None and entry["within"] != (entry["low"] <= entry["value"] <= entry["high"]):
             failures.append(f"headline {name}: within {entry['within']} for {entry['value']} in [{entry['low']}, {entry['high']}]")
+    # the image's measures against the spheres' (two independent methods on each cell): the voxel
+    # porosity within 0.01 of the exact one; the voxel S/V below the exact (gaps narrower than a
+    # voxel near the contacts are filled, which removes surface, ~1.3 dx / D50 of it on a DEM cell:
+    # test_surface_area.cpp) but above 1 - 2 dx / D50 of it (0.6 at tiny.toml's 0.2 mm; 0.66-0.70 measured)
+    for r in rows:
+        if abs(float(r["porosity"]) - float(r["exact_porosity"])) > 0.01:
+            failures.append(f"cell {r['cell']} at {r['strain']}: voxel porosity {r['porosity']} against the spheres' {r['exact_porosity']}")
+        sv_ratio = float(r["surface_to_pore_volume"]) / float(r["exact_surface_to_pore_volume"])
+        if not 0.6 < sv_ratio < 1.0:
+            failures.append(f"cell {r['cell']} at {r['strain']}: voxel S/V {sv_ratio:.3f} of the spheres' exact one")
     closest = json.load(open(os.path.join(out, "results.json")))["closest_average_to_fem"]
     with open(os.path.join(out, "upscale.csv")) as f:
         counts = {m: 0 for m in ("arithmetic", "geometric", "harmonic")}

@@ -209,7 +209,7 @@ def ran(res):
     return {name for name, status in stages(res).items() if status == "run"}
 
 
-ALL = {"shear", "band", "voxelize", "morph", "perm", "cells", "upscale", "kc", "rev", "block", "crosschecks", "calibrate", "results", "report"}
+ALL = {"shear", "band", "voxelize", "morph", "spheres", "perm", "cells", "upscale", "kc", "rev", "block", "crosschecks", "calibrate", "results", "report"}
 
 # --dry-run on the finished campaign: every stage reused; with a changed setting, the stages that
 # read it and those after them, each saying which parameter changed; nothing written

@@ -19,16 +19,17 @@ namespace {
 
 using Names = std::set<std::string>;
 
-const Names kAll = {"shear", "band", "voxelize", "morph", "perm", "cells", "upscale", "kc", "rev", "block", "crosschecks", "calibrate", "results", "report"};
+const Names kAll = {"shear", "band", "voxelize", "morph", "spheres", "perm", "cells", "upscale", "kc", "rev", "block", "crosschecks", "calibrate", "results", "report"};
 
 /// What reruns when a stage's own result changes: the stage and everything that reads it,
 /// directly or not (by hand, from what each stage's body reads).
 const std::map<std::string, Names>& expected_downstream() {
   static const std::map<std::string, Names> d = {
       {"shear", kAll},
-      {"band", {"band", "voxelize", "morph", "perm", "cells", "upscale", "kc", "rev", "block", "crosschecks", "calibrate", "results", "report"}},
+      {"band", {"band", "voxelize", "morph", "spheres", "perm", "cells", "upscale", "kc", "rev", "block", "crosschecks", "calibrate", "results", "report"}},
       {"voxelize", {"voxelize", "morph", "perm", "cells", "upscale", "kc", "rev", "block", "crosschecks", "results", "report"}},
       {"morph", {"morph", "cells", "kc", "crosschecks", "results", "report"}},
+      {"spheres", {"spheres", "cells", "results", "report"}},
       {"perm", {"perm", "cells", "upscale", "kc", "block", "crosschecks", "results", "report"}},
       {"cells", {"cells", "report"}},
       {"upscale", {"upscale", "results", "report"}},
@@ -99,7 +100,7 @@ TEST(StageGraph, ACodeModuleChangeRerunsTheStagesThatCallItAndTheirDownstream) {
   // the upscaling; the pore measures not by the LBM)
   const std::map<std::string, Names> callers = {
       {"lbm", {"perm", "rev", "block", "calibrate"}},
-      {"voxel", {"voxelize", "morph", "perm", "rev", "block", "crosschecks", "calibrate"}},
+      {"voxel", {"voxelize", "morph", "spheres", "perm", "rev", "block", "crosschecks", "calibrate"}},
       {"upscale", {"upscale", "kc", "block"}},
       {"dem", {"shear", "calibrate"}},
       {"foam", {"crosschecks"}},
@@ -129,7 +130,7 @@ TEST(StageGraph, AParameterChangeRerunsTheStagesThatReadItAndTheirDownstream) {
   const std::map<std::string, Names> readers = {
       {"scene", {"shear", "calibrate"}},
       {"campaign.voxel", {"voxelize", "block", "crosschecks", "calibrate"}},
-      {"campaign.strains", {"voxelize", "morph", "perm", "cells", "upscale", "kc", "crosschecks", "calibrate", "results"}},
+      {"campaign.strains", {"voxelize", "morph", "spheres", "perm", "cells", "upscale", "kc", "crosschecks", "calibrate", "results"}},
       {"campaign.axes", {"perm", "cells", "upscale", "kc", "rev", "crosschecks", "calibrate", "results"}},
       {"campaign.tau", {"perm", "rev", "block", "calibrate"}},
       {"campaign.collision", {"perm", "rev", "block", "calibrate"}},

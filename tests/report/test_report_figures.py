@@ -163,6 +163,11 @@ def check_fig12(fig):
                 continue
             same(c.lines[0].get_ydata(), np.array(zone_means(sub, quantity, zone)) * scale, f"Fig. 12 {quantity} {zone}",
                  rtol=1e-12)
+            if quantity in ("porosity", "surface_to_pore_volume") and label in panels:
+                exact = line(panels[label], f"{zone}, exact (spheres)")
+                if exact is not None:
+                    same(exact.get_ydata(), np.array(zone_means(sub, "exact_" + quantity, zone)) * scale,
+                         f"Fig. 12 exact {quantity} {zone}", rtol=1e-12)
 
 
 def check_fig13(fig):

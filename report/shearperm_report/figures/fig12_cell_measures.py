@@ -3,7 +3,7 @@ import math
 
 import numpy as np
 
-from ..common import PAPER_LAST_STRAIN, num, skey
+from ..common import PAPER_LAST_STRAIN, ZONE_COLOR, num, skey
 from ..data import axes_of, morph_rows, paper, paper_bounds_text, paper_range, strains_of
 from ..style import draw_zone_stats, new_fig, paper_point, strain_axis, unique_legend, zone_stats, zone_step
 
@@ -18,6 +18,17 @@ MORPH_PANELS = [  # (column, y label, scale)
 # the paper's range over all cells and strains of a column: results.json's headline entries NAME_min, NAME_max
 PAPER_RANGES = {"euler_26": ("euler_26_min", "euler_26_max"),
                 "surface_to_pore_volume": ("surface_to_pore_volume_min", "surface_to_pore_volume_max")}
+
+
+# the exact-geometry counterpart of an image measure (the spheres stage), drawn beside it
+EXACT = {"porosity": "exact_porosity", "surface_to_pore_volume": "exact_surface_to_pore_volume"}
+
+
+def draw_exact(ax, stats, scale):
+    """Each zone's mean of the spheres' exact measure, dashed in the zone's colour (absent in a
+    campaign from before the spheres stage: its cells.csv has no such column)."""
+    for zone, (x, m, _, _) in stats.items():
+        ax.plot(x, m * scale, "--", lw=1.2, color=ZONE_COLOR.get(zone), label=f"{zone}, exact (spheres)")
 
 
 def paper_span(c, col):
@@ -54,6 +65,8 @@ def draw(c):
     last = 100 * PAPER_LAST_STRAIN
     for a, (col, label, scale) in zip(panels, morph):
         draw_zone_stats(a, zone_stats(t, morph_rows(c), col, strains), scale, step)
+        if col in EXACT:
+            draw_exact(a, zone_stats(t, morph_rows(c), EXACT[col], strains), scale)
         paper_morphology(a, c, col, scale)
         a.set_ylabel(label)
         if col == "porosity":
@@ -91,7 +104,10 @@ def caption(c, last):
             f"≈{paper_range(c, 'porosity_band_cells')}, host ≈{paper_range(c, 'porosity_host_cells')} and k band/host "
             f"along y of {paper_bounds_text(c, 'k_band_over_host_y')}, all at {last:g}% strain. Grey band, "
             f"26-connected Euler panel: {range_text(c, 'euler_26', 1.0, '')} (the paper does not say which "
-            f"connectivity). Grey band, S/V panel: {range_text(c, 'surface_to_pore_volume', 1e-3, ' mm⁻¹')}.")
+            f"connectivity). Grey band, S/V panel: {range_text(c, 'surface_to_pore_volume', 1e-3, ' mm⁻¹')}. "
+            "Dashed, porosity and S/V panels: the zone's mean of the same measure taken exactly from the cells' "
+            "spheres (cells.csv exact_porosity, exact_surface_to_pore_volume); the image's S/V lies below it "
+            "by the surface lost where voxels bridge the gaps near contacts, about 1.3 voxel / D50.")
 
 
 def draw_band_over_host(ax, c, strains):

@@ -53,7 +53,7 @@ struct Context {
   std::map<std::string, std::string> fingerprint;  // of every stage, from the graph's declarations
   CampaignProgress progress;
   struct WorkModel {
-    double voxelize = 0, morph = 0, lbm_cell = 0, block = 0;
+    double voxelize = 0, morph = 0, spheres = 0, lbm_cell = 0, block = 0;
   } work;  // the progress plan's estimate of one job of each kind (plan_progress)
   bool stopped_before = false;  // the running stage was started under this fingerprint and stopped (a kill)
 
@@ -154,6 +154,7 @@ Stage shear_stage();
 Stage band_stage();
 Stage voxelize_stage();
 Stage morph_stage();
+Stage spheres_stage();
 Stage perm_stage();
 Stage cells_stage();
 Stage upscale_stage();

@@ -13,7 +13,9 @@ void plan_progress(Context& c) {
   // seconds per voxel at one thread (LBM: a whole converged solve; the block's ~5x a cell's, its
   // flow path being three cells long), measured on scenes/default.toml at 0.1 and 0.05 mm
   constexpr double kVoxelize = 2e-8, kMorph = 1e-8, kLbm = 6.5e-5, kBlockLbm = 3.2e-4, kOpenVdb = 1e-7, kOpenFoam = 2.5e-4, kFem = 0.05;
+  constexpr double kSpheresPerCell = 0.2;  // seconds a cell, whatever the voxel (stages/spheres.cpp)
   c.work.voxelize = kVoxelize * voxels, c.work.morph = kMorph * voxels, c.work.lbm_cell = kLbm * voxels;
+  c.work.spheres = kSpheresPerCell;
   c.work.block = kBlockLbm * 9 * voxels + kVoxelize * 9 * voxels;
   const double n_cells = static_cast<double>(cells.size()), n_strains = static_cast<double>(s.strains.size()), n_axes = static_cast<double>(s.axes.size());
   const double n_rev = static_cast<double>(rev_cells(cells).size() * s.rev_strains.size());
@@ -22,6 +24,7 @@ void plan_progress(Context& c) {
   if (wants(s, "openfoam")) crosschecks += 2 * kOpenFoam * voxels;
   c.progress.plan({{"voxelize", n_cells * n_strains * c.work.voxelize},
                    {"morph", n_cells * n_strains * c.work.morph},
+                   {"spheres", n_cells * n_strains * c.work.spheres},
                    {"perm", n_cells * n_strains * n_axes * c.work.lbm_cell},
                    {"cells", 0.01},
                    {"upscale", n_strains * n_axes * kFem},

@@ -6,7 +6,7 @@ namespace shearperm::pipeline {
 
 const std::vector<Stage>& campaign_stage_list() {
   static const std::vector<Stage> stages = [] {
-    std::vector<Stage> list = {shear_stage(), band_stage(),        voxelize_stage(),  morph_stage(),   perm_stage(),
+    std::vector<Stage> list = {shear_stage(), band_stage(),        voxelize_stage(),  morph_stage(),   spheres_stage(), perm_stage(),
                                cells_stage(), upscale_stage(),     kc_stage(),        rev_stage(),     block_stage(),
                                crosschecks_stage(), calibrate_stage(), results_stage(), report_stage()};
     // every body but the report's calls the shared readers and solves of stages/common.cpp

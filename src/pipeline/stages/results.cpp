@@ -7,7 +7,7 @@
 namespace shearperm::pipeline {
 
 Stage results_stage() {
-  StageDecl d{"results", {"shear", "band", "morph", "perm", "upscale", "kc", "block"}, {"campaign.strains", "campaign.axes"},
+  StageDecl d{"results", {"shear", "band", "morph", "spheres", "perm", "upscale", "kc", "block"}, {"campaign.strains", "campaign.axes"},
               {"core", "pipeline/headline", "stages/results"}, {"results.json"}};
   return {d, [](Context& c) {
             CampaignData d;
@@ -17,9 +17,10 @@ Stage results_stage() {
             d.strains = c.settings.strains;
             for (const Cell& cell : c.cells()) d.zones.push_back(cell.zone);
             for (double strain : c.settings.strains) {
-              std::vector<nlohmann::json> m;
-              for (const Cell& cell : c.cells()) m.push_back(job_result(c, "morph", cell_key(cell, strain)));
+              std::vector<nlohmann::json> m, e;
+              for (const Cell& cell : c.cells()) m.push_back(job_result(c, "morph", cell_key(cell, strain))), e.push_back(job_result(c, "spheres", cell_key(cell, strain)));
               d.morph.push_back(m);
+              d.spheres.push_back(e);
               for (int axis : c.settings.axes) d.k[{strain, axis}] = cell_permeabilities(c, strain, axis);
             }
             d.upscale_csv = c.request.out / "upscale.csv";
