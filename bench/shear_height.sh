@@ -30,26 +30,7 @@ for h in $heights; do
   done
 done
 
-/usr/bin/python3 - "$out" "$repo/scripts/shear_waves.py" "$heights" "$seeds" <<'PY'
-import json, pathlib, statistics as st, subprocess, sys
-out, script, heights, seeds = pathlib.Path(sys.argv[1]), sys.argv[2], sys.argv[3].split(), sys.argv[4].split()
-cols = ["H mm", "sigma_yy std/mean", "|sigma_xy| std/mean", "stress ratio std/mean", "corr(sigma_yy, |sigma_xy|)",
-        "sigma_yy std not following sigma_xy", "platen std/mean", "band centre/H", "peak deg", "residual deg"]
-print("| seed | " + " | ".join(cols) + " |")
-print("|" + "---|" * (len(cols) + 1))
-for h in heights:
-    rows = []
-    for s in seeds:
-        run = out / f"h{h}mm" / f"seed_{s}"
-        d = json.loads(subprocess.run(["/usr/bin/python3", script, str(run)], capture_output=True, text=True, check=True).stdout)
-        m = json.loads((run / "summary.json").read_text())
-        hist, g = d["history"], m["strength"]
-        r = [float(h), hist["sigma_yy"]["std_over_mean"], hist["abs_sigma_xy"]["std_over_mean"], hist["stress_ratio"]["std_over_mean"],
-             hist["sigma_yy_follows_sigma_xy"]["correlation"], hist["sigma_yy_follows_sigma_xy"]["unexplained_std_over_mean"],
-             hist["platen_sigma_yy"]["std_over_mean"], m["band"].get("centre_height_fraction", float("nan")),
-             g["peak_friction_angle_deg"], g["residual_friction_angle_deg"]]
-        rows.append(r)
-        print(f"| {s} | " + " | ".join(f"{v:.3g}" for v in r) + " |")
-    if len(rows) > 1:
-        print("| mean ± sd | " + " | ".join(f"{st.mean(c):.3g} ± {st.stdev(c):.2g}" for c in zip(*rows)) + " |")
-PY
+# the table; FIGURE=F.png draws the figure too, EXTRA="LABEL=RUN ..." adds runs of other scenes (e.g.
+# the paper scene's shear) as stars
+/usr/bin/python3 "$repo/scripts/shear_height_table.py" "$out" --heights "$heights" --seeds "$seeds" \
+  ${EXTRA:+--extra $EXTRA} ${FIGURE:+--figure "$FIGURE"}

@@ -18,7 +18,8 @@ DEM_SWEEP_COLUMNS = [("safety", "safety (–)", 1), ("inertial_number", "I (–)
 CALIB_COLUMNS = {  # study -> [(key, header, scale: None for text)]; keys not named follow, CALIB_HIDDEN left out
     "voxel_measures": [("voxel", "voxel (mm)", 1e3), ("porosity", "φ (–)", 1), ("porosity_error", "φ change (%)", 100),
                        ("euler_26", "χ 26-conn. (–)", 1), ("euler_error", "χ change (%)", 100),
-                       ("surface_to_pore_volume", "S/V (1/mm)", 1e-3), ("sv_error", "S/V change (%)", 100)],
+                       ("surface_to_pore_volume", "S/V (1/mm)", 1e-3), ("sv_error", "S/V change (%)", 100),
+                       ("porosity_exact_error", "φ vs exact spheres (%)", 100), ("sv_exact_error", "S/V vs exact spheres (%)", 100)],
     "lbm_voxel": [("voxel", "voxel (mm)", 1e3), ("k", "k (m²)", 1), ("k_change", "k change (%)", 100),
                   ("status", "status", None), ("steps", "steps", 1), ("wall_s", "wall (s)", 1),
                   ("max_mach", "max Mach (–)", 1), ("collision", "collision", None), ("tau", "τ (–)", 1),

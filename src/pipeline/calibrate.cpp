@@ -18,6 +18,8 @@
 #include "shear/run_dir.hpp"
 #include "pipeline/stage_ledger.hpp"
 #include "voxel/morphology.hpp"
+#include "voxel/periodic_images.hpp"
+#include "voxel/surface_reference.hpp"
 #include "voxel/voxelize.hpp"
 
 namespace shearperm::pipeline {
@@ -27,6 +29,7 @@ namespace fs = std::filesystem;
 
 std::string mm(double m) { return fmt::format("{:g}", m * 1e3); }
 std::string geometry_key(double dx) { return "geometry_" + mm(dx) + "mm"; }
+const char* const kExactKey = "geometry_exact";  // the cell's measures from its spheres
 std::string lbm_voxel_key(double dx) { return "lbm_voxel_" + mm(dx) + "mm"; }
 std::string tau_key(const std::string& collision, double tau) { return fmt::format("lbm_{}_tau{:g}", collision, tau); }
 std::string gradient_key(const std::string& collision, double g) { return fmt::format("lbm_{}_gradient{:g}", collision, g); }
@@ -193,6 +196,13 @@ std::vector<CalibrateJob> calibrate_jobs(const CalibrateInputs& in) {
   for (double dx : s.voxels) {
     const double voxels = std::pow(cell_edge / dx, 3), cube_voxels = std::pow(std::min(s.lbm_size, cell_edge) / dx, 3);
     jobs.push_back({geometry_key(dx), 5e-8 * voxels, [&in, dx] { return voxel::to_json(voxel::measure_pore_space(image_of(in, in.cell_box, dx))); }});
+    if (dx == s.voxels.front())  // once: the reference every voxel is held against
+      jobs.push_back({kExactKey, 1.0, [&in] {
+                        const auto spheres = voxel::spheres_meeting_box(in.spheres, in.cell_box, {true, false, true}, in.periodic_cell);
+                        const voxel::SpherePoreMeasures m = voxel::sphere_pore_measures(spheres, in.cell_box, 20000, 160, 1);
+                        return nlohmann::json{{"porosity", m.porosity}, {"porosity_std_error", m.porosity_std_error}, {"surface_to_pore_volume", m.surface_to_pore_volume},
+                                              {"surface_to_pore_volume_std_error", m.surface_to_pore_volume_std_error}};
+                      }});
     jobs.push_back({lbm_voxel_key(dx), 6.5e-5 * cube_voxels * (in.lbm.voxel / dx), [&in, dx] {
                       return solve(image_of(in, centred_cube(in.cell_box, in.settings.lbm_size), dx), in.lbm, in.lbm.collision, in.lbm.tau, in.lbm.gradient,
                                    in.lbm.max_steps);
@@ -230,16 +240,36 @@ std::vector<CalibrateJob> calibrate_jobs(const CalibrateInputs& in) {
 namespace {
 
 nlohmann::json voxel_rows(const CalibrateInputs& in, const std::function<nlohmann::json(const std::string&)>& result_of) {
-  const nlohmann::json ref = result_of(geometry_key(finest(in.settings.voxels)));
+  const nlohmann::json ref = result_of(geometry_key(finest(in.settings.voxels))), exact = result_of(kExactKey);
   const double p0 = ref.at("porosity"), e0 = ref.at("euler_26"), sv0 = ref.at("surface_to_pore_volume");
   nlohmann::json rows = nlohmann::json::array();
   for (double dx : in.settings.voxels) {
     const nlohmann::json g = result_of(geometry_key(dx));
     rows.push_back({{"voxel", dx}, {"porosity", g.at("porosity")}, {"euler_26", g.at("euler_26")}, {"surface_to_pore_volume", g.at("surface_to_pore_volume")},
                     {"porosity_error", relative(g.at("porosity"), p0)}, {"euler_error", relative(g.at("euler_26"), e0)},
-                    {"sv_error", relative(g.at("surface_to_pore_volume"), sv0)}});
+                    {"sv_error", relative(g.at("surface_to_pore_volume"), sv0)},
+                    {"porosity_exact_error", relative(g.at("porosity"), exact.at("porosity"))},
+                    {"sv_exact_error", relative(g.at("surface_to_pore_volume"), exact.at("surface_to_pore_volume"))}});
   }
   return rows;
+}
+
+/// The cell's exact measures from its spheres, and the voxel measures extrapolated to dx -> 0 from
+/// the two finest voxels by Richardson's rule for a first-order error, m0 = m_f + (m_f - m_c) h_f /
+/// (h_c - h_f) (S/V's bias near contacts is first order: test_surface_area.cpp; the Euler number's
+/// order is not known, so its value is a first-order estimate to read beside the exact S/V's check).
+nlohmann::json voxel_limit(const CalibrateInputs& in, const std::function<nlohmann::json(const std::string&)>& result_of) {
+  nlohmann::json out{{"exact", result_of(kExactKey)}};
+  std::vector<double> v = in.settings.voxels;
+  std::sort(v.begin(), v.end());
+  if (v.size() < 2) return out;
+  const nlohmann::json fine = result_of(geometry_key(v[0])), coarse = result_of(geometry_key(v[1]));
+  const double w = v[0] / (v[1] - v[0]);
+  const auto extrapolate = [&](const char* key) { return fine.at(key).get<double>() + (fine.at(key).get<double>() - coarse.at(key).get<double>()) * w; };
+  const double sv = extrapolate("surface_to_pore_volume");
+  out["extrapolated"] = {{"from_voxels", {v[0], v[1]}}, {"surface_to_pore_volume", sv}, {"euler_26", extrapolate("euler_26")}, {"porosity", extrapolate("porosity")},
+                         {"sv_against_exact", relative(sv, out["exact"].at("surface_to_pore_volume"))}};
+  return out;
 }
 
 nlohmann::json lbm_voxel_rows(const CalibrateInputs& in, const std::function<nlohmann::json(const std::string&)>& result_of) {
@@ -462,9 +492,11 @@ nlohmann::json choices(const CalibrateInputs& in, const nlohmann::json& out) {
   const double f = finest(in.settings.voxels);
   const nlohmann::json g = at_voxel(out["voxel_measures"], in.lbm.voxel), l = at_voxel(out["lbm_voxel"], in.lbm.voxel), l0 = at_voxel(out["lbm_voxel"], f);
   if (!g.empty())
-    c["voxel_measures"] = fmt::format("The campaign voxel is {} mm: against {} mm its porosity is {:+.2f}%, its Euler number {:+.1f}% and its S/V {:+.1f}% off "
+    c["voxel_measures"] = fmt::format("The campaign voxel is {} mm: against {} mm its porosity is {:+.2f}%, its Euler number {:+.1f}% and its S/V {:+.1f}% off; "
+                                      "against the spheres' exact values its porosity is {:+.2f}% and its S/V {:+.1f}% off "
                                       "(the discretisation error of the cells' pore measures).",
-                                      mm(in.lbm.voxel), mm(f), 100 * g.value("porosity_error", 0.0), 100 * g.value("euler_error", 0.0), 100 * g.value("sv_error", 0.0));
+                                      mm(in.lbm.voxel), mm(f), 100 * g.value("porosity_error", 0.0), 100 * g.value("euler_error", 0.0), 100 * g.value("sv_error", 0.0),
+                                      100 * g.value("porosity_exact_error", 0.0), 100 * g.value("sv_exact_error", 0.0));
   if (!l.empty() && !l0.empty() && l0.value("wall_s", 0.0) > 0)
     c["lbm_voxel"] = fmt::format("The campaign voxel is {} mm: its k is {:+.1f}% off the {} mm k of the same {} mm cube, at {:.0f}x less wall time ({:.2g} s "
                                  "against {:.3g} s at one thread): the discretisation error of the cells' k.",
@@ -486,6 +518,7 @@ nlohmann::json calibrate_summary(const CalibrateInputs& in, const std::function<
   out["campaign"] = {{"voxel", in.lbm.voxel},         {"collision", in.lbm.collision}, {"tau", in.lbm.tau},
                      {"gradient", in.lbm.gradient}, {"safety", in.scene_safety},     {"inertial_number", in.scene_inertial_number}};
   out["voxel_measures"] = voxel_rows(in, result_of);
+  out["voxel_limit"] = voxel_limit(in, result_of);
   out["lbm_voxel"] = lbm_voxel_rows(in, result_of);
   out["lbm_stability"] = lbm_stability_rows(in, result_of);
   out["dem_timestep"] = sweep_rows(in, result_of, "safety");
