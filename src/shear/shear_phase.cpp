@@ -6,6 +6,7 @@
 #include <cmath>
 #include <fstream>
 #include <memory>
+#include <numeric>
 
 #include <fmt/format.h>
 
@@ -171,6 +172,27 @@ State settle(const Experiment& x, dem::SimpleShear& sh, std::string& history) {
   return State{0, 0, 1, 0};
 }
 
+/// How much the stresses swing over the second half of the shear (10-20% on the default scenes): the
+/// std/mean of Eq. 3's σ_yy and |σ_xy| over the history rows and their correlation (the paper holds
+/// σ_yy constant; docs/validation.md, "What holds σ_yy's last few per cent").
+nlohmann::json late_fluctuations(const CsvTable& h, double final_strain) {
+  const auto& strain = h.column("strain");
+  std::vector<double> syy, sxy;
+  for (std::size_t k = 0; k < h.rows(); ++k)
+    if (strain[k] >= 0.5 * final_strain) syy.push_back(h.column("sigma_yy")[k]), sxy.push_back(std::abs(h.column("sigma_xy")[k]));
+  if (syy.size() < 3) return nullptr;
+  const auto mean = [](const std::vector<double>& v) { return std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size()); };
+  const double my = mean(syy), mx = mean(sxy);
+  double vy = 0, vx = 0, cxy = 0;
+  for (std::size_t k = 0; k < syy.size(); ++k) vy += (syy[k] - my) * (syy[k] - my), vx += (sxy[k] - mx) * (sxy[k] - mx), cxy += (syy[k] - my) * (sxy[k] - mx);
+  const double n = static_cast<double>(syy.size());
+  return {{"strain_range", {0.5 * final_strain, final_strain}},
+          {"rows", syy.size()},
+          {"sigma_yy_std_over_mean", std::sqrt(vy / n) / my},
+          {"abs_sigma_xy_std_over_mean", std::sqrt(vx / n) / mx},
+          {"correlation", vx > 0 && vy > 0 ? cxy / std::sqrt(vx * vy) : 0.0}};
+}
+
 /// Peak and residual strength from history.csv: φ = atan(τ/σ_yy) (the paper's 33.6° = atan(277/416)).
 nlohmann::json strength(const fs::path& history_path, double final_strain) {
   const CsvTable h = read_csv_table(history_path);
@@ -200,6 +222,7 @@ nlohmann::json strength(const fs::path& history_path, double final_strain) {
           {"max_volumetric_strain", max_dilation},
           {"final_volumetric_strain", dilation.back()},
           {"servo_max_error_after_1pct", servo_error},
+          {"late_fluctuations", late_fluctuations(h, final_strain)},
           {"paper",
            {{"peak_friction_angle_deg", paper::value("peak_friction_angle_deg")},
             {"peak_strain", paper::value("peak_strain")},

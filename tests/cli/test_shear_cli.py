@@ -106,6 +106,19 @@ else:
     if st["servo_max_error_after_1pct"] > 0.03:
         failures.append(f"servo error {st['servo_max_error_after_1pct']} above 3% after 1% strain")
     rows = history(os.path.join(out, "history.csv"))
+    # the late fluctuations of summary.json: recomputed here from the history rows of the second half
+    late = [r for r in rows if float(r["strain"]) >= 0.5 * float(scene["shear"]["strain"])]
+    syy = [float(r["sigma_yy"]) for r in late]
+    sxy = [abs(float(r["sigma_xy"])) for r in late]
+    def mean(v):
+        return sum(v) / len(v)
+    def sd(v):
+        return math.sqrt(sum((x - mean(v)) ** 2 for x in v) / len(v))
+    corr = sum((a - mean(syy)) * (b - mean(sxy)) for a, b in zip(syy, sxy)) / (len(syy) * sd(syy) * sd(sxy))
+    lf = st["late_fluctuations"]
+    for key, value in (("sigma_yy_std_over_mean", sd(syy) / mean(syy)), ("abs_sigma_xy_std_over_mean", sd(sxy) / mean(sxy)), ("correlation", corr)):
+        if abs(lf[key] - value) > 1e-6 * max(1.0, abs(value)):
+            failures.append(f"summary.json late_fluctuations {key} {lf[key]} against {value} from history.csv")
     porosity = [float(r["porosity"]) for r in rows]
     if not porosity[-1] > porosity[0] + 0.005:
         failures.append(f"porosity did not grow: {porosity[0]} -> {porosity[-1]}")
