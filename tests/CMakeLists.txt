@@ -31,7 +31,7 @@ shearperm_gtest(test_dem LIBS shearperm_dem
   dem/test_thread_split.cpp)
 target_compile_definitions(test_dem PRIVATE SHEARPERM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/dem/data")
 
-shearperm_gtest(test_core SOURCES core/test_grain_size.cpp LIBS shearperm_core)
+shearperm_gtest(test_core SOURCES core/test_grain_size.cpp core/test_statistics.cpp LIBS shearperm_core)
 
 shearperm_gtest(test_micro SOURCES micro/test_micro.cpp micro/test_profiles.cpp LIBS shearperm_micro shearperm_dem)
 
@@ -71,6 +71,8 @@ shearperm_script_test(cli.upscale upscale/test_upscale_cli.py unit 120)
 shearperm_script_test(upscale.checkerboard_reference upscale/checkerboard_reference.py unit 120)
 # the campaign on tests/pipeline/tiny.toml: finite headline numbers, the stage cache, resume after SIGKILL, bad input
 shearperm_script_test(cli.reproduce pipeline/test_reproduce_cli.py unit 900)
+# seed ensembles: the statistics against scipy on stored numbers, a killed two-seed ensemble resumed
+shearperm_script_test(cli.ensemble pipeline/test_ensemble.py unit 900)
 # the report of a tiny campaign in headless Chromium (skipped without it)
 shearperm_script_test(report.browser report/test_report_browser.py unit 600)
 set_tests_properties(report.browser PROPERTIES SKIP_RETURN_CODE 77)

@@ -1,4 +1,4 @@
-// shearperm reproduce SCENE.toml -o OUT/ [--from STAGE] [--only STAGE] [--set key=value ...]
+// shearperm reproduce SCENE.toml -o OUT/ [--from STAGE] [--only STAGE] [--set key=value ...] [--seeds LIST]; shearperm ensemble OUT --seeds LIST
 // The paper's campaign on one scene (src/pipeline/campaign.hpp): the shear run into OUT/shear/,
 // then the unit cells over strain, their pore measures and permeabilities, the upscaling and the
 // Kozeny-Carman fit, the headline numbers in OUT/results.json; cached and resumable per stage.
@@ -16,7 +16,9 @@
 
 #include "common.hpp"
 #include "core/code_version.hpp"
+#include "core/error.hpp"
 #include "pipeline/campaign.hpp"
+#include "pipeline/ensemble.hpp"
 
 namespace shearperm::app {
 namespace {
@@ -78,7 +80,7 @@ std::map<std::string, std::string> salted_code() {
 
 Subcommand add_reproduce(CLI::App& root, const GlobalOptions& global) {
   struct Options {
-    std::string scene, out, from, only;
+    std::string scene, out, from, only, seeds;
     std::vector<std::string> overrides;
     bool dry_run = false;
   };
@@ -90,6 +92,7 @@ Subcommand add_reproduce(CLI::App& root, const GlobalOptions& global) {
   cmd->add_option("--only", o->only, "run this stage alone (the earlier ones must be up to date)");
   cmd->add_option("--set", o->overrides, "override a scene key, e.g. --set campaign.voxel=0.05e-3");
   cmd->add_flag("--dry-run", o->dry_run, "print which stages would rerun and why (which input, parameter or code changed); run and write nothing");
+  cmd->add_option("--seeds", o->seeds, "a seed ensemble, e.g. 1-5 or 1,3,7: the campaign once per packing seed into OUT/seed_N/, then OUT/ensemble.json and ensemble.csv");
   return {cmd, [o, &global] {
     pipeline::CampaignRequest r;
     r.scene = o->scene, r.out = o->out, r.overrides = o->overrides, r.from = o->from, r.only = o->only, r.quiet = global.quiet;
@@ -97,6 +100,12 @@ Subcommand add_reproduce(CLI::App& root, const GlobalOptions& global) {
     r.run_report = [&global](const std::filesystem::path& out) { make_report(out, global.quiet); };
     r.report_fingerprint = report_generator_fingerprint();
     r.provenance = provenance(o->scene);
+    if (!o->seeds.empty()) {
+      const std::vector<std::uint64_t> seeds = pipeline::parse_seeds(o->seeds);
+      if (r.dry_run) throw shearperm::InputError("--dry-run with --seeds", "ask one seed's folder: shearperm reproduce SCENE -o OUT/seed_N --set packing.seed=N --dry-run");
+      emit_json(pipeline::run_ensemble(r, seeds), "");
+      return;
+    }
     const nlohmann::json result = pipeline::run_campaign(r);
     if (r.dry_run && !global.quiet)
       for (const auto& s : result.at("stages")) {
@@ -106,6 +115,17 @@ Subcommand add_reproduce(CLI::App& root, const GlobalOptions& global) {
       }
     emit_json(result, "");
   }};
+}
+
+Subcommand add_ensemble(CLI::App& root, const GlobalOptions&) {
+  struct Options {
+    std::string out, seeds;
+  };
+  auto o = std::make_shared<Options>();
+  CLI::App* cmd = root.add_subcommand("ensemble", "a seed ensemble's tables again (OUT/ensemble.json, ensemble.csv) from its finished OUT/seed_N/results.json");
+  cmd->add_option("out", o->out, "the ensemble's directory OUT/ (of reproduce --seeds)")->required();
+  cmd->add_option("--seeds", o->seeds, "the seeds, e.g. 1-5 or 1,3,7")->required();
+  return {cmd, [o] { emit_json(pipeline::write_ensemble(o->out, pipeline::parse_seeds(o->seeds)), ""); }};
 }
 
 }  // namespace shearperm::app

@@ -45,6 +45,7 @@ Subcommand add_crosscheck_yade(CLI::App& root, const GlobalOptions& global);
 Subcommand add_upscale(CLI::App& root, const GlobalOptions& global);
 Subcommand add_fit_kc(CLI::App& root, const GlobalOptions& global);
 Subcommand add_reproduce(CLI::App& root, const GlobalOptions& global);
+Subcommand add_ensemble(CLI::App& root, const GlobalOptions& global);
 Subcommand add_report(CLI::App& root, const GlobalOptions& global);
 
 /// Runs args[0] (an absolute path) with the arguments, waits, returns its exit status (127 if it

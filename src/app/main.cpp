@@ -31,6 +31,7 @@ int main(int argc, char** argv) {
       app::add_upscale(root, global),
       app::add_fit_kc(root, global),
       app::add_reproduce(root, global),
+      app::add_ensemble(root, global),
       app::add_report(root, global),
   };
 

@@ -11,6 +11,7 @@ add_library(shearperm_core
   binary_io.cpp
   progress.cpp
   paper.cpp
+  statistics.cpp
   ${SHEARPERM_CODE_HASHES_CPP})
 target_include_directories(shearperm_core PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(shearperm_core PUBLIC Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json PRIVATE OpenMP::OpenMP_CXX)
