@@ -68,6 +68,19 @@ void make_report(const fs::path& out, bool quiet) {
   if (status != 0) throw RuntimeError("report: " + script.string() + " failed (exit " + std::to_string(status) + ")");
 }
 
+void make_ensemble_report(const fs::path& out, bool quiet) {
+  const fs::path script = report_script().parent_path() / "ensemble.py";
+  std::vector<std::string> args{"/usr/bin/python3", script.string(), out.string(), "--quiet"};
+  const fs::path log = fs::temp_directory_path() / ("shearperm-ensemble-report-" + std::to_string(::getpid()) + ".err");
+  const int status = run_program(args, log);
+  std::ifstream in(log);
+  const std::string messages((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::error_code ec;
+  fs::remove(log, ec);
+  if (!quiet || status != 0) std::cerr << messages;
+  if (status != 0) throw RuntimeError("ensemble report: " + script.string() + " failed (exit " + std::to_string(status) + ")");
+}
+
 Subcommand add_report(CLI::App& root, const GlobalOptions& global) {
   auto out = std::make_shared<std::string>();
   CLI::App* cmd = root.add_subcommand("report", "the method-validation report of a finished campaign: OUT/report/index.html");

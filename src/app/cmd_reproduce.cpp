@@ -103,7 +103,14 @@ Subcommand add_reproduce(CLI::App& root, const GlobalOptions& global) {
     if (!o->seeds.empty()) {
       const std::vector<std::uint64_t> seeds = pipeline::parse_seeds(o->seeds);
       if (r.dry_run) throw shearperm::InputError("--dry-run with --seeds", "ask one seed's folder: shearperm reproduce SCENE -o OUT/seed_N --set packing.seed=N --dry-run");
-      emit_json(pipeline::run_ensemble(r, seeds), "");
+      try {
+        const nlohmann::json ensemble = pipeline::run_ensemble(r, seeds);
+        make_ensemble_report(o->out, global.quiet);
+        emit_json(ensemble, "");
+      } catch (const shearperm::RuntimeError&) {  // failed seeds: the tables of the others are written; draw them too
+        if (std::filesystem::exists(std::filesystem::path(o->out) / "ensemble.json")) make_ensemble_report(o->out, global.quiet);
+        throw;
+      }
       return;
     }
     const nlohmann::json result = pipeline::run_campaign(r);
@@ -117,15 +124,19 @@ Subcommand add_reproduce(CLI::App& root, const GlobalOptions& global) {
   }};
 }
 
-Subcommand add_ensemble(CLI::App& root, const GlobalOptions&) {
+Subcommand add_ensemble(CLI::App& root, const GlobalOptions& global) {
   struct Options {
     std::string out, seeds;
   };
   auto o = std::make_shared<Options>();
-  CLI::App* cmd = root.add_subcommand("ensemble", "a seed ensemble's tables again (OUT/ensemble.json, ensemble.csv) from its finished OUT/seed_N/results.json");
+  CLI::App* cmd = root.add_subcommand("ensemble", "a seed ensemble's tables and report again (OUT/ensemble.json, ensemble.csv, ensemble_report/) from its finished OUT/seed_N/");
   cmd->add_option("out", o->out, "the ensemble's directory OUT/ (of reproduce --seeds)")->required();
   cmd->add_option("--seeds", o->seeds, "the seeds, e.g. 1-5 or 1,3,7")->required();
-  return {cmd, [o] { emit_json(pipeline::write_ensemble(o->out, pipeline::parse_seeds(o->seeds)), ""); }};
+  return {cmd, [o, &global] {
+    const nlohmann::json ensemble = pipeline::write_ensemble(o->out, pipeline::parse_seeds(o->seeds));
+    make_ensemble_report(o->out, global.quiet);
+    emit_json(ensemble, "");
+  }};
 }
 
 }  // namespace shearperm::app

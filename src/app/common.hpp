@@ -58,6 +58,8 @@ int run_program(const std::vector<std::string>& args, const std::filesystem::pat
 /// InputError when the generator refuses OUT/ (it has named the stage to run on stderr) and
 /// RuntimeError for any other failure.
 void make_report(const std::filesystem::path& out, bool quiet);
+/// OUT/ensemble_report/ of a seed ensemble (report/ensemble.py beside generate.py); throws RuntimeError when it fails.
+void make_ensemble_report(const std::filesystem::path& out, bool quiet);
 /// A fingerprint of the report generator's source, so that a changed generator remakes the report.
 std::string report_generator_fingerprint();
 

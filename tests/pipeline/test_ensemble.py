@@ -83,6 +83,21 @@ else:
         if e.get("low") is not None and row["seeds_within"] != int(sum(e["low"] <= x <= e["high"] for x in v)):
             failures.append(f"{e['name']}: seeds_within {row['seeds_within']}")
 
+    page = os.path.join(stored, "ensemble_report", "index.html")
+    if not os.path.exists(page) or open(page).read().count("<tr>") != len(rows) + 1:
+        failures.append(f"ensemble_report/index.html: missing or not one table row per ensemble row ({len(rows)})")
+
+# the report's mean curve: each seed interpolated on the grid, then averaged (NaN beyond a seed's end)
+sys.path.insert(0, os.path.join(here, "..", "..", "report"))
+import ensemble as ensemble_report  # noqa: E402
+grid = np.linspace(0, 0.2, 21)
+a_x, a_y = np.linspace(0, 0.2, 7), np.linspace(0, 0.2, 7) ** 2
+b_x, b_y = np.linspace(0, 0.1, 5), 1 + np.linspace(0, 0.1, 5)
+got = ensemble_report.mean_curve([(a_x, a_y), (b_x, b_y)], grid)
+want = np.where(grid <= 0.1, 0.5 * (np.interp(grid, a_x, a_y) + np.interp(grid, b_x, b_y)), np.interp(grid, a_x, a_y))
+if not np.allclose(got, want, rtol=1e-12, atol=0):
+    failures.append(f"report/ensemble.py mean_curve {got} against {want}")
+
 # ---- bad input ----
 failures.extend(one_line_failure("backwards seeds", run("ensemble", stored, "--seeds", "5-1"), "runs backwards"))
 failures.extend(one_line_failure("repeated seed", run("ensemble", stored, "--seeds", "1,2,1"), "given twice"))
