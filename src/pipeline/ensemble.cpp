@@ -93,13 +93,15 @@ nlohmann::json write_ensemble(const fs::path& out, const std::vector<std::uint64
   std::map<std::string, std::vector<double>> values;
   std::map<std::string, nlohmann::json> per_seed;
   std::map<std::string, int> within;
-  for (std::uint64_t seed : seeds) {
-    const nlohmann::json results = read_results(seed_dir(out, seed) / "results.json");
+  for (std::size_t k = 0; k < seeds.size(); ++k) {
+    const nlohmann::json results = read_results(seed_dir(out, seeds[k]) / "results.json");
     for (const nlohmann::json& e : results.at("headline")) {
       const std::string name = e.value("name", "");
       if (name.empty()) continue;
       if (!first_entry.count(name)) order.push_back(name), first_entry[name] = e;
-      per_seed[name].push_back(e.contains("value") ? e.at("value") : nlohmann::json(nullptr));
+      // one slot per seed, in the seeds' order (null where a seed's results have no such row)
+      if (!per_seed.count(name)) per_seed[name] = nlohmann::json(std::vector<nlohmann::json>(seeds.size(), nullptr));
+      per_seed[name][k] = e.contains("value") ? e.at("value") : nlohmann::json(nullptr);
       if (e.contains("value") && e.at("value").is_number()) values[name].push_back(e.at("value").get<double>());
       if (e.value("within", nlohmann::json(nullptr)).is_boolean() && e.at("within").get<bool>()) ++within[name];
     }

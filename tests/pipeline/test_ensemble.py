@@ -39,6 +39,7 @@ def run(*args):
 # ---- the statistics against scipy, on stored numbers ----
 fixture = json.load(open(os.path.join(here, "..", "report", "tiny_campaign", "results.json")))
 factors = {1: 0.97, 2: 1.02, 3: 1.00, 4: 1.05, 5: 0.99}
+DROPPED = "kc_r2"
 stored = os.path.join(work, "stored")
 for seed, f in factors.items():
     r = json.loads(json.dumps(fixture))
@@ -47,6 +48,8 @@ for seed, f in factors.items():
             e["value"] *= f
             if e.get("low") is not None:
                 e["within"] = e["low"] <= e["value"] <= e["high"]
+    if seed == 3:  # a seed whose results lack a row (e.g. from a campaign without that stage)
+        r["headline"] = [e for e in r["headline"] if e["name"] != DROPPED]
     os.makedirs(os.path.join(stored, f"seed_{seed}"))
     json.dump(r, open(os.path.join(stored, f"seed_{seed}", "results.json"), "w"))
 res = run("ensemble", stored, "--seeds", "1-5")
@@ -64,7 +67,12 @@ else:
         row = rows.get(e["name"])
         if row is None:
             continue
-        v = np.array([e["value"] * factors[s] for s in sorted(factors)])
+        having = [s for s in sorted(factors) if not (s == 3 and e["name"] == DROPPED)]
+        v = np.array([e["value"] * factors[s] for s in having])
+        slots = [e["value"] * factors[s] if s in having else None for s in sorted(factors)]
+        if len(row["values"]) != len(slots) or any((a is None) != (b is None) or (a is not None and abs(a - b) > 1e-12 * max(1.0, abs(b)))
+                                                   for a, b in zip(row["values"], slots)) or row["n"] != len(v):
+            failures.append(f"{e['name']}: values {row['values']} (n {row['n']}) against one slot per seed {slots}")
         mean, sd = v.mean(), v.std(ddof=1)
         half = stats.t.ppf(0.975, len(v) - 1) * sd / np.sqrt(len(v))
         expect = {"mean": mean, "std": sd, "min": v.min(), "max": v.max()}
