@@ -48,11 +48,21 @@ def mean_curve(curves, grid):
     return np.nanmean(np.array(stack), axis=0) if stack else np.full_like(grid, np.nan)
 
 
+def row_of(ens, name):
+    return next((r for r in ens["rows"] if r["name"] == name), {})
+
+
 def paper_value(ens, name):
-    for r in ens["rows"]:
-        if r["name"] == name:
-            return r.get("paper")
-    return None
+    return row_of(ens, name).get("paper")
+
+
+def save(fig, dest, name, title, caption, made):
+    """Writes the figure beside the page and lists it (file, title, caption) for the page."""
+    import matplotlib.pyplot as plt
+    fig.tight_layout()
+    fig.savefig(dest / name, dpi=110)
+    plt.close(fig)
+    made.append((name, title, caption))
 
 
 def figures(out, ens, dest):
@@ -86,12 +96,9 @@ def figures(out, ens, dest):
         a.axhline(math.tan(math.radians(res)), color="black", ls="--", lw=1, label="paper residual")
     a.legend(fontsize=8)
     b.legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(dest / "ensemble_shear.png", dpi=110)
-    plt.close(fig)
-    made.append(("ensemble_shear.png", "The shear: stress ratio and dilation", "Stress ratio (left) and dilation (right) against shear strain: each seed faint, the seeds' mean "
+    save(fig, dest, "ensemble_shear.png", "The shear: stress ratio and dilation", "Stress ratio (left) and dilation (right) against shear strain: each seed faint, the seeds' mean "
                  "bold (interpolated on a common strain grid); the paper's peak (star) and residual (dashed) as tan φ."
-                 + (f" Seeds without a history: {missing}." if missing else "")))
+                 + (f" Seeds without a history: {missing}." if missing else ""), made)
     fig, ax = plt.subplots(figsize=(6.5, 4.3))
     curves = []
     for s, r in runs.items():
@@ -104,19 +111,16 @@ def figures(out, ens, dest):
     if curves:
         grid = np.unique(np.concatenate([x for x, _ in curves]))
         ax.plot(100 * grid, mean_curve(curves, grid), "o-", color="tab:purple", lw=2.5, label=f"mean of {len(curves)} seeds")
-    ratio = paper_value(ens, "k_band_over_host_y")
-    if ratio is not None:
-        ax.axhspan(2.0, 2.5, color="black", alpha=0.08, label="paper: 2-2.5 at 12%")
+    ratio = row_of(ens, "k_band_over_host_y")
+    if ratio.get("low") is not None and ratio.get("high") is not None:
+        ax.axhspan(ratio["low"], ratio["high"], color="black", alpha=0.08, label=f"paper: {ratio['low']:g}-{ratio['high']:g} at 12%")
     ax.axhline(1.0, color="grey", lw=0.8)
     ax.set_xlabel("shear strain γ (%)")
     ax.set_ylabel("k_y band / k_y host (–)")
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(dest / "ensemble_band_host.png", dpi=110)
-    plt.close(fig)
-    made.append(("ensemble_band_host.png", "Band over host permeability", "Mean k_y of the band cells over the host cells' against strain: each seed faint, "
-                 "the mean bold; grey: the paper's 2-2.5."))
+    save(fig, dest, "ensemble_band_host.png", "Band over host permeability", "Mean k_y of the band cells over the host cells' against strain: each seed faint, "
+         "the mean bold; grey: the paper's band.", made)
     return made
 
 

@@ -11,6 +11,8 @@
 #include <cstdint>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "voxel/geometry.hpp"
 
 namespace shearperm::voxel {
@@ -60,6 +62,9 @@ struct SpherePoreMeasures {
 };
 SpherePoreMeasures sphere_pore_measures(const std::vector<Sphere>& spheres, const Box& clip, std::int64_t samples_per_sphere,
                                         int strata_per_axis, std::uint64_t seed);
+/// Its keys as the campaign stores them (SI units): porosity, surface_area, pore_volume,
+/// surface_to_pore_volume and their *_std_error.
+nlohmann::json to_json(const SpherePoreMeasures& m);
 
 /// The box over which the Crofton estimate of an image with voxel size dx measures surface: the
 /// convex hull of the voxel centres, `box` shrunk by dx/2 on every side.

@@ -160,4 +160,14 @@ SpherePoreMeasures sphere_pore_measures(const std::vector<Sphere>& spheres, cons
   return m;
 }
 
+nlohmann::json to_json(const SpherePoreMeasures& m) {
+  return {{"porosity", m.porosity},
+          {"porosity_std_error", m.porosity_std_error},
+          {"surface_area", m.surface_area},
+          {"surface_area_std_error", m.surface_area_std_error},
+          {"pore_volume", m.pore_volume},
+          {"surface_to_pore_volume", m.surface_to_pore_volume},
+          {"surface_to_pore_volume_std_error", m.surface_to_pore_volume_std_error}};
+}
+
 }  // namespace shearperm::voxel

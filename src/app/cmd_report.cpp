@@ -27,6 +27,26 @@ fs::path report_script() {
   return fs::path(SHEARPERM_SOURCE_DIR) / "report" / "generate.py";
 }
 
+struct ScriptRun {
+  int status = 0;
+  std::string messages;  // its stderr
+};
+
+/// Runs `/usr/bin/python3 script args…` with its stderr kept aside in a temporary file (so that a
+/// refusal's one line can become ours).
+ScriptRun run_python(const fs::path& script, const std::vector<std::string>& args, const std::string& tag) {
+  std::vector<std::string> command{"/usr/bin/python3", script.string()};
+  command.insert(command.end(), args.begin(), args.end());
+  const fs::path log = fs::temp_directory_path() / ("shearperm-" + tag + "-" + std::to_string(::getpid()) + ".err");
+  ScriptRun r;
+  r.status = run_program(command, log);
+  std::ifstream in(log);
+  r.messages.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  std::error_code ec;
+  fs::remove(log, ec);
+  return r;
+}
+
 }  // namespace
 
 /// Every .py file of the report generator (report/generate.py and its package report/shearperm_report/),
@@ -51,15 +71,9 @@ std::string report_generator_fingerprint() {
 void make_report(const fs::path& out, bool quiet) {
   const fs::path script = report_script();
   if (!fs::exists(script)) throw RuntimeError(script.string() + ": not found; set SHEARPERM_REPORT_SCRIPT to report/generate.py");
-  std::vector<std::string> args{"/usr/bin/python3", script.string(), out.string()};
+  std::vector<std::string> args{out.string()};
   if (quiet) args.emplace_back("--quiet");
-  // its stderr is kept aside: a refusal (exit 2) is its one line, which becomes ours
-  const fs::path log = fs::temp_directory_path() / ("shearperm-report-" + std::to_string(::getpid()) + ".err");
-  const int status = run_program(args, log);
-  std::ifstream in(log);
-  const std::string messages((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  std::error_code ec;
-  fs::remove(log, ec);
+  const auto [status, messages] = run_python(script, args, "report");
   if (status == 2) {
     std::string line = messages.substr(0, messages.find('\n'));
     throw InputError(line.empty() ? out.string() + ": the report generator refused it" : line);
@@ -70,13 +84,7 @@ void make_report(const fs::path& out, bool quiet) {
 
 void make_ensemble_report(const fs::path& out, bool quiet) {
   const fs::path script = report_script().parent_path() / "ensemble.py";
-  std::vector<std::string> args{"/usr/bin/python3", script.string(), out.string(), "--quiet"};
-  const fs::path log = fs::temp_directory_path() / ("shearperm-ensemble-report-" + std::to_string(::getpid()) + ".err");
-  const int status = run_program(args, log);
-  std::ifstream in(log);
-  const std::string messages((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  std::error_code ec;
-  fs::remove(log, ec);
+  const auto [status, messages] = run_python(script, {out.string(), "--quiet"}, "ensemble-report");
   if (!quiet || status != 0) std::cerr << messages;
   if (status != 0) throw RuntimeError("ensemble report: " + script.string() + " failed (exit " + std::to_string(status) + ")");
 }

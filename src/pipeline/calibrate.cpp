@@ -199,9 +199,7 @@ std::vector<CalibrateJob> calibrate_jobs(const CalibrateInputs& in) {
     if (dx == s.voxels.front())  // once: the reference every voxel is held against
       jobs.push_back({kExactKey, 1.0, [&in] {
                         const auto spheres = voxel::spheres_meeting_box(in.spheres, in.cell_box, {true, false, true}, in.periodic_cell);
-                        const voxel::SpherePoreMeasures m = voxel::sphere_pore_measures(spheres, in.cell_box, 20000, 160, 1);
-                        return nlohmann::json{{"porosity", m.porosity}, {"porosity_std_error", m.porosity_std_error}, {"surface_to_pore_volume", m.surface_to_pore_volume},
-                                              {"surface_to_pore_volume_std_error", m.surface_to_pore_volume_std_error}};
+                        return voxel::to_json(voxel::sphere_pore_measures(spheres, in.cell_box, 20000, 160, 1));
                       }});
     jobs.push_back({lbm_voxel_key(dx), 6.5e-5 * cube_voxels * (in.lbm.voxel / dx), [&in, dx] {
                       return solve(image_of(in, centred_cube(in.cell_box, in.settings.lbm_size), dx), in.lbm, in.lbm.collision, in.lbm.tau, in.lbm.gradient,

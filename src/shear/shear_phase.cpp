@@ -176,10 +176,10 @@ State settle(const Experiment& x, dem::SimpleShear& sh, std::string& history) {
 /// std/mean of Eq. 3's σ_yy and |σ_xy| over the history rows and their correlation (the paper holds
 /// σ_yy constant; docs/validation.md, "What holds σ_yy's last few per cent").
 nlohmann::json late_fluctuations(const CsvTable& h, double final_strain) {
-  const auto& strain = h.column("strain");
+  const auto &strain = h.column("strain"), &sigma_yy = h.column("sigma_yy"), &sigma_xy = h.column("sigma_xy");
   std::vector<double> syy, sxy;
   for (std::size_t k = 0; k < h.rows(); ++k)
-    if (strain[k] >= 0.5 * final_strain) syy.push_back(h.column("sigma_yy")[k]), sxy.push_back(std::abs(h.column("sigma_xy")[k]));
+    if (strain[k] >= 0.5 * final_strain) syy.push_back(sigma_yy[k]), sxy.push_back(std::abs(sigma_xy[k]));
   if (syy.size() < 3) return nullptr;
   const auto mean = [](const std::vector<double>& v) { return std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size()); };
   const double my = mean(syy), mx = mean(sxy);

@@ -19,14 +19,9 @@ constexpr int kVolumeStrataPerAxis = 80;
 nlohmann::json exact_measures(const Snapshot& snap, const voxel::Box& cell) {
   const auto spheres = voxel::spheres_meeting_box(snap.spheres, cell, {true, false, true}, snap.box);
   const voxel::SpherePoreMeasures m = voxel::sphere_pore_measures(spheres, cell, kAreaSamplesPerSphere, kVolumeStrataPerAxis, 1);
-  return {{"porosity", m.porosity},
-          {"porosity_std_error", m.porosity_std_error},
-          {"surface_area", m.surface_area},
-          {"surface_area_std_error", m.surface_area_std_error},
-          {"pore_volume", m.pore_volume},
-          {"surface_to_pore_volume", m.surface_to_pore_volume},
-          {"surface_to_pore_volume_std_error", m.surface_to_pore_volume_std_error},
-          {"spheres", spheres.size()}};
+  nlohmann::json j = voxel::to_json(m);
+  j["spheres"] = spheres.size();
+  return j;
 }
 
 }  // namespace
