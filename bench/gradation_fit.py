@@ -42,6 +42,9 @@ D10, D50, D60 = 0.754e-3, 1.00e-3, 1.4 * 0.754e-3
 PAPER_BOX = 50.6e-3 * 118e-3 * 12.7e-3  # m^3
 PAPER_GRAINS, PAPER_POROSITY = 129_000, 0.337
 TARGET_MEAN_VOLUME = (1 - PAPER_POROSITY) * PAPER_BOX / PAPER_GRAINS
+# the scenes' curve (scenes/default.toml, scenes/paper.toml): this fit's d_max (1.707 mm) rounded,
+# with its count-matched d_min
+RECONSTRUCTED = [(0.512e-3, 0.0), (D10, 10.0), (D50, 50.0), (D60, 60.0), (1.70e-3, 100.0)]
 
 
 def points(d_min, d_max):
@@ -122,7 +125,7 @@ def compaction(binary, out, name, pts, cube, seed):
 def curve_set():
     """name -> points: the log-normal of the former scenes (None), the count-matched family over
     d_max, then each tail alone."""
-    curves = {"lognormal": None}
+    curves = {"lognormal": None, "reconstructed": RECONSTRUCTED}
     for d_max in (1.3e-3, 1.4e-3, 1.5e-3, 1.6e-3, 1.8e-3, 2.0e-3):
         curves[f"matched_dmax{d_max * 1e3:.1f}"] = points(count_matched_d_min(d_max), d_max)
     for d_min in (0.45e-3, 0.50e-3, 0.55e-3, 0.60e-3):
@@ -178,7 +181,7 @@ def table(summary):
     return "\n".join(lines)
 
 
-def figure(path, summary, curves, chosen):
+def figure(path, summary, curves, fitted):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -195,8 +198,7 @@ def figure(path, summary, curves, chosen):
     for name, pts in curves.items():
         if name.startswith("matched"):
             a.plot([p[0] * 1e3 for p in pts], [p[1] for p in pts], color="tab:blue", alpha=0.35, lw=1)
-    if chosen:
-        a.plot([p[0] * 1e3 for p in chosen], [p[1] for p in chosen], color="tab:red", lw=2.2, label="reconstructed (scenes' gradation)")
+    a.plot([p[0] * 1e3 for p in RECONSTRUCTED], [p[1] for p in RECONSTRUCTED], color="tab:red", lw=2.2, label="reconstructed (the scenes' gradation)")
     a.plot([D10 * 1e3, D50 * 1e3, D60 * 1e3], [10, 50, 60], "ko", label="the paper's D10, D50, D60")
     a.plot([], [], color="tab:blue", alpha=0.35, label="count-matched family (d_max 1.3-2.0 mm)")
     a.set_xscale("log")
@@ -213,6 +215,11 @@ def figure(path, summary, curves, chosen):
     b.errorbar(x, [s["porosity"] for s in fam], yerr=[s["porosity_sd"] for s in fam], fmt="o-", color="tab:blue", capsize=3,
                label="DEM compaction (seed mean ± sd)")
     b.plot(x, [s["porosity_desmond_weeks"] for s in fam], "s:", color="gray", label="Desmond & Weeks (2014) RCP")
+    rec = next(s for s in summary if s["curve"] == "reconstructed")
+    b.errorbar([rec["d_max_mm"]], [rec["porosity"]], yerr=[rec["porosity_sd"]], fmt="*", ms=13, color="tab:red", capsize=3,
+               label=f"reconstructed (d_min {rec['d_min_mm']:.3f}, d_max {rec['d_max_mm']:.2f} mm)")
+    if fitted:
+        b.axvline(fitted[0] * 1e3, color="tab:red", ls=":", lw=1, label=f"fit: d_max {fitted[0] * 1e3:.3f} mm")
     b.axhspan(PAPER_POROSITY - 0.003, PAPER_POROSITY + 0.003, color="tab:red", alpha=0.15, label="paper 0.337 ± 0.003")
     b.axhline(PAPER_POROSITY, color="tab:red", lw=1)
     b.set_xlabel("d_max (mm), d_min count-matched (129,000 grains at 0.337)")
@@ -232,6 +239,8 @@ def figure(path, summary, curves, chosen):
                        textcoords="offset points", xytext=(4, 4), fontsize=7)
     c.errorbar([s["grains_in_paper_box"] / 1e3 for s in fam], [s["porosity"] for s in fam], yerr=[s["porosity_sd"] for s in fam],
                fmt="o", color="tab:blue", alpha=0.5, label="count-matched family")
+    c.errorbar([rec["grains_in_paper_box"] / 1e3], [rec["porosity"]], xerr=[rec["grains_in_paper_box_sd"] / 1e3], yerr=[rec["porosity_sd"]],
+               fmt="*", ms=13, color="tab:red", capsize=3, label="reconstructed")
     c.add_patch(matplotlib.patches.Rectangle((PAPER_GRAINS * 0.99 / 1e3, PAPER_POROSITY - 0.003), PAPER_GRAINS * 0.02 / 1e3, 0.006,
                                              color="tab:red", alpha=0.2, label="paper: 129,000 ± 1%, 0.337 ± 0.003"))
     c.set_xlabel("grains in the paper's box at the measured porosity (thousands)")
@@ -264,16 +273,14 @@ def main():
     write_csv(out / "curves.csv", summary)
     print(table(summary))
     fitted = fit(summary)
-    chosen = None
     if fitted:
         d_max, d_min = fitted
-        chosen = points(d_min, d_max)
         print(f"\nfit: the count-matched family reaches porosity {PAPER_POROSITY} at d_max = {d_max * 1e3:.3f} mm, "
-              f"d_min = {d_min * 1e3:.3f} mm (mean grain volume {mean_grain_volume(chosen) * 1e9:.4f} mm^3)")
+              f"d_min = {d_min * 1e3:.3f} mm (mean grain volume {mean_grain_volume(points(d_min, d_max)) * 1e9:.4f} mm^3)")
     else:
         print("\nfit: the count-matched family does not bracket the paper's porosity")
     if args.figure:
-        figure(args.figure, summary, curves, chosen)
+        figure(args.figure, summary, curves, fitted)
 
 
 if __name__ == "__main__":
