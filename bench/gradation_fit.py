@@ -204,6 +204,7 @@ def figure(path, summary, curves, fitted):
     a.set_xscale("log")
     a.set_xticks([0.5, 0.75, 1, 1.5, 2, 2.5])
     a.get_xaxis().set_major_formatter(matplotlib.ticker.ScalarFormatter())
+    a.get_xaxis().set_minor_formatter(matplotlib.ticker.NullFormatter())
     a.set_xlabel("grain diameter d (mm)")
     a.set_ylabel("percent passing by volume")
     a.set_title("sieve curves")
@@ -228,25 +229,29 @@ def figure(path, summary, curves, fitted):
     b.legend(fontsize=8)
     b.grid(alpha=0.3)
 
+    # x: the curve's own count at the paper's porosity (closed form, no seed scatter)
+    count = "count_at_0.337"
     for key, marker, label in (("dmin", "^", "d_min moved (d_max 1.6 mm)"), ("dmax", "v", "d_max moved (d_min 0.50 mm)")):
         pick = [s for s in summary if s["curve"].startswith("dmin") and
                 ((key == "dmin" and abs(s["d_max_mm"] - 1.6) < 1e-9) or (key == "dmax" and abs(s["d_min_mm"] - 0.5) < 1e-9))]
         pick.sort(key=lambda s: s["d_min_mm"] if key == "dmin" else s["d_max_mm"])
-        c.errorbar([s["grains_in_paper_box"] / 1e3 for s in pick], [s["porosity"] for s in pick], yerr=[s["porosity_sd"] for s in pick],
+        c.errorbar([s[count] / 1e3 for s in pick], [s["porosity"] for s in pick], yerr=[s["porosity_sd"] for s in pick],
                    fmt=marker + "-", capsize=3, label=label)
         for s in pick:
-            c.annotate(f"{s['d_min_mm'] if key == 'dmin' else s['d_max_mm']:.2f}", (s["grains_in_paper_box"] / 1e3, s["porosity"]),
-                       textcoords="offset points", xytext=(4, 4), fontsize=7)
-    c.errorbar([s["grains_in_paper_box"] / 1e3 for s in fam], [s["porosity"] for s in fam], yerr=[s["porosity_sd"] for s in fam],
+            if key == "dmax" and abs(s["d_max_mm"] - 1.6) < 1e-9:
+                continue  # the point both lines share, labelled by the d_min line
+            c.annotate(f"{s['d_min_mm'] if key == 'dmin' else s['d_max_mm']:.2f} mm", (s[count] / 1e3, s["porosity"]),
+                       textcoords="offset points", xytext=(5, -10 if key == "dmin" else 4), fontsize=7)
+    c.errorbar([s[count] / 1e3 for s in fam], [s["porosity"] for s in fam], yerr=[s["porosity_sd"] for s in fam],
                fmt="o", color="tab:blue", alpha=0.5, label="count-matched family")
-    c.errorbar([rec["grains_in_paper_box"] / 1e3], [rec["porosity"]], xerr=[rec["grains_in_paper_box_sd"] / 1e3], yerr=[rec["porosity_sd"]],
-               fmt="*", ms=13, color="tab:red", capsize=3, label="reconstructed")
+    c.errorbar([rec[count] / 1e3], [rec["porosity"]], yerr=[rec["porosity_sd"]], fmt="*", ms=13, color="tab:red", capsize=3, label="reconstructed")
     c.add_patch(matplotlib.patches.Rectangle((PAPER_GRAINS * 0.99 / 1e3, PAPER_POROSITY - 0.003), PAPER_GRAINS * 0.02 / 1e3, 0.006,
                                              color="tab:red", alpha=0.2, label="paper: 129,000 ± 1%, 0.337 ± 0.003"))
-    c.set_xlabel("grains in the paper's box at the measured porosity (thousands)")
-    c.set_ylabel("compacted porosity")
+    c.set_xlabel("grains in the paper's box at porosity 0.337 (thousands)")
+    c.set_ylabel("compacted porosity (seed mean ± sd)")
     c.set_title("each tail alone")
-    c.legend(fontsize=8)
+    c.set_ylim(0.329, 0.3515)
+    c.legend(fontsize=8, loc="upper left")
     c.grid(alpha=0.3)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
