@@ -103,7 +103,7 @@ CampaignSettings load_campaign_settings(const std::filesystem::path& scene, cons
   const toml::table empty;
   if (node && !node->as_table()) rd.fail(*node, "'campaign' must be a [campaign] table");
   const toml::table& t = node ? *node->as_table() : empty;
-  rd.only_keys(t, "campaign", {"strains", "voxel", "axes", "collision", "tau", "boundary", "tolerance", "max_steps", "refine", "kc_space", "jobs", "rev_strains", "rev_points", "block", "block_strains", "block_axes", "crosschecks",
+  rd.only_keys(t, "campaign", {"strains", "voxel", "axes", "collision", "tau", "boundary", "tolerance", "max_steps", "refine", "kc_space", "jobs", "rev_strains", "rev_points", "block", "block_strains", "block_axes", "crosschecks", "cell_offset",
                                "calibrate", "calibrate_voxels", "calibrate_lbm_size", "calibrate_taus", "calibrate_gradients", "calibrate_stability_steps",
                                "calibrate_safeties", "calibrate_inertial_numbers", "calibrate_dem_seeds", "calibrate_dem_size", "calibrate_dem_strain"});
   c.strains = number_list(rd, t, "strains", c.strains);
@@ -139,6 +139,8 @@ CampaignSettings load_campaign_settings(const std::filesystem::path& scene, cons
   const double points = rd.number(t, "rev_points").value_or(c.rev_points);
   if (!(points >= 1 && points <= 64) || points != std::floor(points)) rd.fail(*t.get("rev_points"), "'rev_points' must be a whole number in 1..64");
   c.rev_points = static_cast<int>(points);
+  c.cell_offset = number_list(rd, t, "cell_offset", c.cell_offset);
+  if (c.cell_offset.size() != 2) rd.fail(*t.get("cell_offset"), "'cell_offset' must be [dx, dz] in m", "e.g. cell_offset = [2e-3, 0.0]");
   c.block = rd.flag(t, "block").value_or(c.block);
   c.block_strains = number_list(rd, t, "block_strains", {c.strains.back()});
   for (double b : c.block_strains)

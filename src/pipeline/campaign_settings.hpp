@@ -27,6 +27,10 @@ struct CampaignSettings {
   std::vector<double> block_strains;  // among `strains`; the scene's default: the last strain
   std::vector<int> block_axes;        // among `axes`; the scene's default: the first axis
   std::vector<std::string> crosschecks{"openvdb", "cgal", "openfoam"};  // external codes on a subset of cells
+  // m, [along x, along z]: the 12 cells moved together from the paper's placement (Table 1: the
+  // band's most-rotated grain, the host row below it), to measure what the placement alone changes;
+  // the assembly is periodic in x and z, so any offset cuts whole cells
+  std::vector<double> cell_offset{0.0, 0.0};
   CalibrateSettings calibrate;      // the calibrate stage's studies (calibrate, calibrate_* keys)
 };
 

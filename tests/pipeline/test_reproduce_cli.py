@@ -294,6 +294,19 @@ res = run("reproduce", scene, "-o", adopted, "--only", "band")
 if res.returncode != 0 or stages(res).get("band") != "run" or "shear" in stages(res):
     failures.append(f"adopting a shear run: {stages(res) if res.returncode == 0 else res.stderr}")
 
+# campaign.cell_offset moves every cell of the shear's own band analysis (band.json) by [dx, 0, dz]
+moved = os.path.join(work, "moved")
+shutil.copytree(os.path.join(out, "shear"), os.path.join(moved, "shear"))
+res = run("reproduce", scene, "-o", moved, "--only", "band", "--set", "campaign.cell_offset=[1.5e-3, -0.5e-3]")
+if res.returncode != 0:
+    failures.append(f"cell_offset: {res.stderr}")
+else:
+    band_cells = json.load(open(os.path.join(moved, "shear", "band.json")))["unit_cells"]
+    cells = json.load(open(os.path.join(moved, "cells.json")))["cells"]
+    want = [[u["centre"][0] + 1.5e-3, u["centre"][1], u["centre"][2] - 0.5e-3] for u in band_cells]
+    if len(cells) != len(want) or any(abs(a - b) > 1e-15 for c, w in zip(cells, want) for a, b in zip(c["centre"], w)):
+        failures.append(f"cell_offset: cells.json centres {[c['centre'] for c in cells]}, expected {want}")
+
 # killed during perm, rerun: the same results, with the jobs the killed run finished reused (campaign_checks.py)
 failures.extend(kill_resume_problems(binary, scene, out, os.path.join(work, "killed"), env, values))
 
@@ -318,6 +331,8 @@ expect_bad("repeated calibrate seed", ["reproduce", scene, "-o", os.path.join(wo
            "calibrate_dem_seeds")
 expect_bad("calibrate seed not whole", ["reproduce", scene, "-o", os.path.join(work, "bad4"), "--set", "campaign.calibrate_dem_seeds=[1.5]"],
            "calibrate_dem_seeds")
+expect_bad("cell offset of three numbers", ["reproduce", scene, "-o", os.path.join(work, "bad6"), "--set", "campaign.cell_offset=[0, 0, 0]"],
+           "cell_offset")
 expect_bad("calibrate inertial number", ["reproduce", scene, "-o", os.path.join(work, "bad5"), "--set", "campaign.calibrate_inertial_numbers=[0.0]"],
            "calibrate_inertial_numbers")
 

@@ -1,5 +1,6 @@
 // The band stage: the 12 unit cells of the shear run's band.json (the paper's Table 1) as
-// OUT/cells.json, each with its place in the 3 x 3 x 1 band block.
+// OUT/cells.json, each with its place in the 3 x 3 x 1 band block, moved by campaign.cell_offset
+// along x and z.
 #include <map>
 
 #include "core/atomic_file.hpp"
@@ -9,7 +10,7 @@
 namespace shearperm::pipeline {
 
 Stage band_stage() {
-  StageDecl d{"band", {"shear"}, {}, {"stages/band"}, {"cells.json"}};
+  StageDecl d{"band", {"shear"}, {"campaign.cell_offset"}, {"stages/band"}, {"cells.json"}};
   return {d, [](Context& c) {
             const std::filesystem::path band_path = c.run / "band.json";
             const nlohmann::json band = read_json(band_path);
@@ -24,10 +25,12 @@ Stage band_stage() {
               const std::string zone = u.at("zone");
               const auto row = block_row.find(zone);
               const int i = seen[zone]++;
-              out.push_back({{"id", id++}, {"zone", zone}, {"centre", u.at("centre")}, {"size", u.at("size")},
+              std::vector<double> centre = u.at("centre");
+              centre.at(0) += c.settings.cell_offset[0], centre.at(2) += c.settings.cell_offset[1];
+              out.push_back({{"id", id++}, {"zone", zone}, {"centre", centre}, {"size", u.at("size")},
                              {"block", {row == block_row.end() ? -1 : i, row == block_row.end() ? -1 : row->second}}});
             }
-            write_file_atomic(c.request.out / "cells.json", [&](std::ostream& os) { os << nlohmann::json{{"cells", out}, {"band", band_path.string()}}.dump(1) << "\n"; });
+            write_file_atomic(c.request.out / "cells.json", [&](std::ostream& os) { os << nlohmann::json{{"cells", out}, {"band", band_path.string()}, {"cell_offset", c.settings.cell_offset}}.dump(1) << "\n"; });
             c.forget_cells();
             plan_progress(c);
             return JobCounts{1, 0};

@@ -47,6 +47,7 @@ std::map<std::string, std::string> campaign_parameters(const CampaignSettings& s
           {"campaign.block_strains", numbers(s.block_strains)},
           {"campaign.block_axes", axes(s.block_axes)},
           {"campaign.crosschecks", codes},
+          {"campaign.cell_offset", numbers(s.cell_offset)},
           {"campaign.calibrate", k.on ? "true" : "false"},
           {"campaign.calibrate_voxels", numbers(k.voxels)},
           {"campaign.calibrate_lbm_size", number(k.lbm_size)},
