@@ -10,10 +10,7 @@ const char* name_of(dem::TangentialModel m) { return m == dem::TangentialModel::
 
 /// The log-normal's keys as before (d50, d10, sigma_ln), or the sieve curve's points.
 nlohmann::json packing_record(const dem::ShearScene& sc) {
-  nlohmann::json p{{"size", {sc.size[0], sc.size[1], sc.size[2]}},
-                   {"sparse_solid_fraction", sc.sparse_solid_fraction},
-                   {"expected_solid_fraction", sc.expected_solid_fraction},
-                   {"seed", sc.seed}};
+  nlohmann::json p{{"size", {sc.size[0], sc.size[1], sc.size[2]}}, {"sparse_solid_fraction", sc.sparse_solid_fraction}, {"seed", sc.seed}};
   if (sc.psd.is_curve()) {
     nlohmann::json curve = nlohmann::json::array();
     for (const GradationCurve::Point& q : sc.psd.curve().points()) curve.push_back({q.d, q.passing});
