@@ -10,10 +10,11 @@ touch a row (e.g. the voxel for the compaction's porosity) gives the same value 
 two ensembles share that stage; it is shown as a dash.
 
 Usage: /usr/bin/python3 bench/attribution.py REFERENCE_ENS --cause "gradation: log-normal=ENS"
-       [--cause "voxel: 0.05 mm=ENS" ...] [--json OUT.json]
+       [--cause "voxel: 0.05 mm=ENS" ...] [--json REFERENCE_ENS/attribution.json]
 REFERENCE_ENS and each ENS are ensemble directories holding ensemble.json. Prints the Markdown table
 of docs/validation.md ("Attribution of the misses"); each row also says whether the reference
-ensemble's 95% interval holds the paper's value.
+ensemble's 95% interval holds the paper's value. --json REFERENCE_ENS/attribution.json puts the table
+in the ensemble's report too (`shearperm ensemble REFERENCE_ENS --seeds ...` or report/ensemble.py).
 """
 import argparse
 import json
@@ -95,7 +96,9 @@ def main():
         out.append(row)
     print("\n".join(lines))
     if args.json:
-        pathlib.Path(args.json).write_text(json.dumps({"reference": args.reference, "causes": [c for c in args.cause], "rows": out}, indent=1) + "\n")
+        pathlib.Path(args.json).write_text(json.dumps({"reference": args.reference, "causes": [label for label, _ in causes],
+                                                       "ensembles": {label: c.rpartition("=")[2] for (label, _), c in zip(causes, args.cause)},
+                                                       "rows": out}, indent=1) + "\n")
 
 
 if __name__ == "__main__":

@@ -8,7 +8,10 @@ Figures: the stress ratio and the dilation against strain (each seed faint, the 
 common strain grid bold, the paper's peak and residual marked), and the band/host k_y ratio against
 strain (each seed, the mean, the paper's 2-2.5). Table: every headline row's mean ± std, 95%
 interval, min-max, the paper's value and whether the interval and the range hold it (ensemble.csv).
-A seed without a file is left out of that figure and named in its caption.
+A seed without a file is left out of that figure and named in its caption. Where OUT/attribution.json
+is (bench/attribution.py OUT ... --json OUT/attribution.json), its table follows: per headline row
+the change of the mean by each cause taken alone, ± its standard error, * where Welch's test puts it
+beyond the seed scatter (p < 0.05).
 """
 import argparse
 import csv
@@ -136,6 +139,36 @@ def table(ens):
     return "<table>" + head + "".join(rows) + "</table>"
 
 
+def attribution_section(out):
+    path = out / "attribution.json"
+    if not path.is_file():
+        return ""
+    att = json.loads(path.read_text())
+    return ("<h2>Attribution: each cause alone</h2><p>The change of each headline mean when one cause alone is changed "
+            "(that cause's ensemble minus this one), ± its standard error over the seeds; * where Welch's t test puts it beyond "
+            "the seed scatter (p &lt; 0.05); — where the cause does not reach the row.</p>" + attribution_table(att))
+
+
+def attribution_table(att):
+    causes = att["causes"]
+    head = "<tr><th>quantity</th><th>paper</th><th>reference mean ± std (n)</th>" + "".join(f"<th>{html.escape(c)}</th>" for c in causes) + "</tr>"
+    rows = []
+    for r in att["rows"]:
+        cells = []
+        for c in causes:
+            ch = r["causes"].get(c)
+            if ch is None:
+                cells.append("<td>n/a</td>")
+            elif ch["delta"] == 0 and ch["se"] == 0:
+                cells.append("<td>—</td>")
+            else:
+                cells.append(f"<td>{ch['delta']:+.3g} ± {ch['se']:.2g}{' *' if ch['p'] < 0.05 else ''}</td>")
+        paper = "–" if r.get("paper") is None else f"{r['paper']:.4g}"
+        rows.append(f"<tr><td>{html.escape(r.get('what') or r['name'])}</td><td>{paper}</td><td>{r['mean']:.4g} ± {(r.get('std') or 0):.2g} ({r['n']})</td>"
+                    + "".join(cells) + "</tr>")
+    return "<table>" + head + "".join(rows) + "</table>"
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("out", type=pathlib.Path)
@@ -157,6 +190,7 @@ def main():
             + (f"<p>Failed seeds:</p><ul>{failed}</ul>" if failed else "")
             + f"<h2>Headline numbers over the seeds</h2><p>{html.escape(ens.get('statistics', ''))}</p>" + table(ens)
             + "".join(f"<h2>{html.escape(t)}</h2><img src='{f}' style='max-width:100%'><p>{html.escape(c)}</p>" for f, t, c in made)
+            + attribution_section(a.out)
             + "</body></html>")
     (dest / "index.html").write_text(page)
     if not a.quiet:

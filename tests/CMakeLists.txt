@@ -73,6 +73,8 @@ shearperm_script_test(upscale.checkerboard_reference upscale/checkerboard_refere
 shearperm_script_test(cli.reproduce pipeline/test_reproduce_cli.py unit 900)
 # seed ensembles: the statistics against scipy on stored numbers, a killed two-seed ensemble resumed
 shearperm_script_test(cli.ensemble pipeline/test_ensemble.py unit 900)
+# the attribution table (bench/attribution.py): its arithmetic by hand on stored ensembles, and its place in the ensemble report
+shearperm_script_test(bench.attribution pipeline/test_attribution.py unit 120)
 # the report of a tiny campaign in headless Chromium (skipped without it)
 shearperm_script_test(report.browser report/test_report_browser.py unit 600)
 set_tests_properties(report.browser PROPERTIES SKIP_RETURN_CODE 77)

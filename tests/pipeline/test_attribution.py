@@ -1,0 +1,68 @@
+"""bench/attribution.py, the attribution table's arithmetic, on stored ensembles: the change of a
+row's mean, its standard error sqrt(s_a²/n_a + s_r²/n_r) and Welch's p against values computed here
+by hand (and Welch's t from its textbook formula, Welch 1947); a row the cause does not reach (the
+same values seed by seed) is a dash; the table reaches the ensemble report (report/ensemble.py).
+Run by ctest (no binary needed)."""
+import json
+import math
+import os
+import subprocess
+import sys
+import tempfile
+
+from scipy import stats
+
+here = os.path.dirname(os.path.abspath(__file__))
+repo = os.path.join(here, "..", "..")
+work = tempfile.mkdtemp(prefix="shearperm-attribution-")
+failures = []
+
+
+def ensemble(path, rows):
+    os.makedirs(path, exist_ok=True)
+    out = []
+    for name, values in rows.items():
+        n = len(values)
+        mean = sum(values) / n
+        std = math.sqrt(sum((v - mean) ** 2 for v in values) / (n - 1))
+        out.append({"name": name, "what": name, "values": values, "n": n, "mean": mean, "std": std, "paper": 2.25, "paper_in_ci95": False,
+                    "ci95": [mean, mean], "min": min(values), "max": max(values)})
+    json.dump({"seeds": [1, 2, 3], "rows": out}, open(os.path.join(path, "ensemble.json"), "w"))
+
+
+ref, alt = os.path.join(work, "ref"), os.path.join(work, "alt")
+ensemble(ref, {"k_ratio": [1.0, 2.0, 3.0], "porosity": [0.30, 0.31, 0.32]})
+ensemble(alt, {"k_ratio": [2.0, 3.0, 5.0, 6.0], "porosity": [0.30, 0.31, 0.32]})
+att = os.path.join(ref, "attribution.json")
+res = subprocess.run([sys.executable, os.path.join(repo, "bench", "attribution.py"), ref, "--cause", f"grains=A={alt}", "--json", att],
+                     capture_output=True, text=True)
+if res.returncode != 0:
+    failures.append(f"attribution.py: {res.stderr}")
+else:
+    rows = {r["name"]: r for r in json.load(open(att))["rows"]}
+    k = rows["k_ratio"]["causes"]["grains=A"]
+    # by hand: means 2 and 4, variances 1 and 10/3, n 3 and 4
+    se = math.sqrt(1 / 3 + (10 / 3) / 4)
+    t = 2 / se
+    df = se**4 / ((1 / 3) ** 2 / 2 + ((10 / 3) / 4) ** 2 / 3)  # Welch-Satterthwaite
+    p = 2 * stats.t.sf(t, df)
+    for what, got, want in (("delta", k["delta"], 2.0), ("se", k["se"], se), ("p", k["p"], p)):
+        if abs(got - want) > 1e-12 * max(1, abs(want)):
+            failures.append(f"k_ratio {what}: {got}, by hand {want}")
+    same = rows["porosity"]["causes"]["grains=A"]
+    if same["delta"] != 0 or same["se"] != 0:
+        failures.append(f"porosity, the same values seed by seed: {same}, expected a change of exactly 0 ± 0")
+    if "| — |" not in res.stdout:
+        failures.append("the unreached row is not a dash in the Markdown table:\n" + res.stdout)
+    rep = subprocess.run([sys.executable, os.path.join(repo, "report", "ensemble.py"), ref, "--quiet"], capture_output=True, text=True)
+    page = os.path.join(ref, "ensemble_report", "index.html")
+    # the report's seed figures need seed_N/ directories; this ensemble has none, so only the tables are checked
+    if rep.returncode != 0 or "Attribution" not in open(page).read() or "+2 ± " not in open(page).read():
+        failures.append(f"ensemble report without the attribution table: {rep.returncode} {rep.stderr[-500:]}")
+bad = subprocess.run([sys.executable, os.path.join(repo, "bench", "attribution.py"), os.path.join(work, "none")], capture_output=True, text=True)
+if bad.returncode == 0 or "ensemble.json" not in bad.stderr:
+    failures.append(f"a missing ensemble: exit {bad.returncode}, {bad.stderr!r}")
+if failures:
+    print("\n".join(failures))
+    sys.exit(1)
+print("attribution: all checks passed")
