@@ -149,6 +149,13 @@ def attribution_section(out):
             "the seed scatter (p &lt; 0.05); — where the cause does not reach the row.</p>" + attribution_table(att))
 
 
+def short(x, sign=False):
+    """Three significant figures, without an exponent for the sizes the table holds (1e-4 .. 1e5)."""
+    if abs(x) >= 100:
+        return f"{x:+,.0f}" if sign else f"{x:,.0f}"
+    return f"{x:+.3g}" if sign else f"{x:.3g}"
+
+
 def attribution_table(att):
     causes = att["causes"]
     head = "<tr><th>quantity</th><th>paper</th><th>reference mean ± std (n)</th>" + "".join(f"<th>{html.escape(c)}</th>" for c in causes) + "</tr>"
@@ -162,9 +169,9 @@ def attribution_table(att):
             elif ch["delta"] == 0 and ch["se"] == 0:
                 cells.append("<td>—</td>")
             else:
-                cells.append(f"<td>{ch['delta']:+.3g} ± {ch['se']:.2g}{' *' if ch['p'] < 0.05 else ''}</td>")
+                cells.append(f"<td>{short(ch['delta'], sign=True)} ± {short(ch['se'])}{' *' if ch['p'] < 0.05 else ''}</td>")
         paper = "–" if r.get("paper") is None else f"{r['paper']:.4g}"
-        rows.append(f"<tr><td>{html.escape(r.get('what') or r['name'])}</td><td>{paper}</td><td>{r['mean']:.4g} ± {(r.get('std') or 0):.2g} ({r['n']})</td>"
+        rows.append(f"<tr><td>{html.escape(r.get('what') or r['name'])}</td><td>{paper}</td><td>{short(r['mean'])} ± {short(r.get('std') or 0)} ({r['n']})</td>"
                     + "".join(cells) + "</tr>")
     return "<table>" + head + "".join(rows) + "</table>"
 
