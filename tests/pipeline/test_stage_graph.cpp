@@ -145,6 +145,7 @@ TEST(StageGraph, AParameterChangeRerunsTheStagesThatReadItAndTheirDownstream) {
       {"campaign.block_strains", {"block"}},
       {"campaign.block_axes", {"block"}},
       {"campaign.crosschecks", {"crosschecks"}},
+      {"campaign.cell_offset", {"band"}},
       {"campaign.calibrate", {"calibrate"}},
       {"campaign.calibrate_voxels", {"calibrate"}},
       {"campaign.calibrate_lbm_size", {"calibrate"}},
