@@ -24,14 +24,12 @@ import sys
 
 from scipy import stats
 
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
+from ensemble_table import load, num as fmt  # noqa: E402  one reader and one number format for both tables
 
-def load(ens):
-    path = pathlib.Path(ens) / "ensemble.json"
-    try:
-        data = json.loads(path.read_text())
-    except (OSError, ValueError) as e:
-        sys.exit(f"{path}: {e}; run `shearperm ensemble {ens} --seeds LIST` first")
-    return {r["name"]: r for r in data["rows"]}
+
+def rows_of(ens):
+    return {r["name"]: r for r in load(ens)["rows"]}
 
 
 def change(ref, alt):
@@ -42,23 +40,12 @@ def change(ref, alt):
     na, nr = alt["n"], ref["n"]
     sa, sr = alt.get("std") or 0.0, ref.get("std") or 0.0
     se = math.sqrt(sa * sa / na + sr * sr / nr) if na > 0 and nr > 0 else float("nan")
-    a = [v for v in alt["values"] if v is not None]
-    r = [v for v in ref["values"] if v is not None]
     if alt["values"] == ref["values"]:
         return 0.0, 0.0, 1.0  # the same values seed by seed: the cause does not reach this row
+    a = [v for v in alt["values"] if v is not None]
+    r = [v for v in ref["values"] if v is not None]
     p = stats.ttest_ind(a, r, equal_var=False).pvalue if len(a) > 1 and len(r) > 1 else float("nan")
     return delta, se, p
-
-
-def fmt(x):
-    if x == 0:
-        return "0"
-    mag = abs(x)
-    if mag >= 100:
-        return f"{x:,.0f}"
-    if mag >= 1:
-        return f"{x:.2f}"
-    return f"{x:.3g}"
 
 
 def main():
@@ -67,13 +54,13 @@ def main():
     ap.add_argument("--cause", action="append", default=[], help='"LABEL=ENS": an ensemble that differs from the reference in that cause alone')
     ap.add_argument("--json")
     args = ap.parse_args()
-    ref = load(args.reference)
+    ref = rows_of(args.reference)
     causes = []
     for c in args.cause:
         label, sep, ens = c.rpartition("=")
         if not sep or not label:
             sys.exit(f"--cause {c!r}: expected LABEL=ENSEMBLE_DIR")
-        causes.append((label, load(ens)))
+        causes.append((label, rows_of(ens)))
     header = "| quantity | paper | reference: mean ± sd (n) | paper in its 95% interval | " + " | ".join(label for label, _ in causes) + " |"
     lines = [header, "|" + "---|" * (4 + len(causes))]
     out = []
