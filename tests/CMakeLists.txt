@@ -28,7 +28,7 @@ gtest_discover_tests(test_lbm TEST_FILTER *Slow* TEST_SUFFIX .slow PROPERTIES LA
 
 shearperm_gtest(test_dem LIBS shearperm_dem
   SOURCES dem/test_chung_ooi.cpp dem/test_conservation.cpp dem/test_reference_cluster.cpp dem/test_rigid_body.cpp dem/test_compaction.cpp dem/test_compaction_resume.cpp dem/test_simple_shear.cpp
-  dem/test_thread_split.cpp dem/test_scenes.cpp)
+  dem/test_thread_split.cpp dem/test_scenes.cpp dem/test_contact_lanes.cpp)
 target_compile_definitions(test_dem PRIVATE SHEARPERM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/dem/data" SHEARPERM_SCENES="${PROJECT_SOURCE_DIR}/scenes")
 
 shearperm_gtest(test_core SOURCES core/test_grain_size.cpp core/test_statistics.cpp LIBS shearperm_core)

@@ -4,10 +4,10 @@
 // tangential part is switched off while the contact slides (sliding then dissipates, the paper's
 // rule, also LIGGGHTS'); the normal part stays, since it sets the restitution. Which mass m and
 // which components are scene options (DampingOptions, Settings::damping_mass); the defaults read
-// the paper as the pair's reduced mass m* and both components.
+// the paper as the pair's reduced mass m* and both components. R: double or Lanes<W> (lanes.hpp).
 #include <cmath>
 
-#include "dem/vec.hpp"
+#include "dem/lanes.hpp"
 
 namespace shearperm::dem {
 
@@ -15,20 +15,18 @@ struct DampingOptions {
   bool normal = true, tangential = true;
 };
 
-struct Damping {
-  Vec3 normal_force = Vec3::Zero(), tangential_force = Vec3::Zero();  // on body i
-};
+/// The viscosity coefficient C = β √(m k_n) (0 unless β > 0 and k_n > 0).
+template <class R>
+SHEARPERM_LANE_INLINE R damping_coefficient(R beta, R mass, R k_n) {
+  return select(beta > 0.0 && k_n > 0.0, beta * sqrt_of(mass * k_n), R(0.0));
+}
 
-/// The viscosity coefficient C = β √(m k_n).
-inline double damping_coefficient(double beta, double mass, double k_n) { return beta > 0 && k_n > 0 ? beta * std::sqrt(mass * k_n) : 0.0; }
-
-/// Forces for a given coefficient c (damping_coefficient).
-inline Damping contact_damping(double c, const Vec3& v_normal, const Vec3& v_tangential, bool sliding, const DampingOptions& options) {
-  Damping d;
-  if (c <= 0) return d;
-  if (options.normal) d.normal_force = -c * v_normal;
-  if (options.tangential && !sliding) d.tangential_force = -c * v_tangential;
-  return d;
+/// The dashpot force -c v on body i for a given coefficient c (damping_coefficient), zero where
+/// c ≤ 0 or the component is off in `options` (`on`: the normal or the tangential option).
+template <class R>
+SHEARPERM_LANE_INLINE Vec3Of<R> dashpot_force(R c, const Vec3Of<R>& v, bool on) {
+  if (!on) return Vec3Of<R>::Zero();
+  return select(c > 0.0, Vec3Of<R>(-c * v), Vec3Of<R>(Vec3Of<R>::Zero()));
 }
 
 }  // namespace shearperm::dem

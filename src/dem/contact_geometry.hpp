@@ -1,26 +1,31 @@
 #pragma once
 // Contact geometry (YADE's Ig2 step): where two bodies touch, along which normal, how deep, and the
 // relative velocity of the touching surface points. Nothing here knows the force law.
-#include "dem/vec.hpp"
+// R: double or Lanes<W> (lanes.hpp).
+#include "dem/lanes.hpp"
 
 namespace shearperm::dem {
 
-struct ContactGeometry {
-  Vec3 normal;        // unit, from body i towards body j (for a plane: against the plane's normal)
-  double overlap;     // δ = r_i + r_j - |branch| (> 0 in contact)
-  Vec3 arm_i, arm_j;  // from each centre to the contact point (arm_j unused for a plane)
+template <class R>
+struct ContactGeometryOf {
+  Vec3Of<R> normal;     // unit, from body i towards body j (for a plane: against the plane's normal)
+  R overlap;            // δ = r_i + r_j - |branch| (> 0 in contact)
+  Vec3Of<R> arm_i, arm_j;  // from each centre to the contact point (arm_j unused for a plane)
 };
+using ContactGeometry = ContactGeometryOf<double>;
 
 /// Sphere i at xi, sphere j whose centre, already shifted to the minimum image, is at xj.
-inline ContactGeometry sphere_sphere(const Vec3& xi, double ri, const Vec3& xj, double rj) {
-  const Vec3 d = xj - xi;
-  const double dist = d.norm();
-  ContactGeometry g;
-  g.normal = dist > 0 ? Vec3(d / dist) : Vec3(1, 0, 0);
+template <class R>
+SHEARPERM_LANE_INLINE ContactGeometryOf<R> sphere_sphere(const Vec3Of<R>& xi, R ri, const Vec3Of<R>& xj, R rj) {
+  using V = Vec3Of<R>;
+  const V d = xj - xi;
+  const R dist = sqrt_of(d.squaredNorm());
+  ContactGeometryOf<R> g;
+  g.normal = select(dist > 0.0, V(d / dist), V(R(1.0), R(0.0), R(0.0)));
   g.overlap = ri + rj - dist;
   // contact point in the middle of the overlap lens' axis
-  g.arm_i = (ri - 0.5 * g.overlap) * g.normal;
-  g.arm_j = -(rj - 0.5 * g.overlap) * g.normal;
+  g.arm_i = R(ri - 0.5 * g.overlap) * g.normal;
+  g.arm_j = R(-(rj - 0.5 * g.overlap)) * g.normal;
   return g;
 }
 
@@ -37,8 +42,8 @@ inline ContactGeometry sphere_plane(const Vec3& x, double r, const Vec3& point, 
 }
 
 /// Velocity of body i's contact point relative to body j's: v_i + ω_i × arm_i - (v_j + ω_j × arm_j).
-inline Vec3 relative_velocity(const Vec3& vi, const Vec3& wi, const Vec3& arm_i, const Vec3& vj, const Vec3& wj,
-                              const Vec3& arm_j) {
+template <class V>
+SHEARPERM_LANE_INLINE V relative_velocity(const V& vi, const V& wi, const V& arm_i, const V& vj, const V& wj, const V& arm_j) {
   return vi + wi.cross(arm_i) - vj - wj.cross(arm_j);
 }
 

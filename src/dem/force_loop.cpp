@@ -7,27 +7,11 @@
 #include <cstdint>
 
 #include "dem/contact_geometry.hpp"
+#include "dem/contact_lanes.hpp"
 #include "dem/contact_records.hpp"
 #include "dem/hertz_normal.hpp"
 
 namespace shearperm::dem {
-namespace {
-
-double reduced(double a, double b) { return a * b / (a + b); }
-
-/// One contact's share of the cell's affine virial: the elastic force on j (Hertz along the normal,
-/// minus the stored tangential force, which acts on i) times the branch, component by component.
-/// The dashpots are left out: they act on the grains' own (non-affine) motion.
-Vec3 affine_term(const Vec3& branch, const Vec3& normal, double hertz_force, const ContactState& st) {
-  return (hertz_force * normal - st.tangential_force).cwiseProduct(branch);
-}
-
-void release(ContactState& st, ThorntonRandallState* tr) {
-  st = ContactState{};
-  if (tr) *tr = ThorntonRandallState{};
-}
-
-}  // namespace
 
 ForceLoop::ForceLoop(const std::vector<Material>& materials, const std::vector<Plane>& planes, std::size_t particles, bool thornton_randall,
                      bool record_contacts)
@@ -56,6 +40,7 @@ void ForceLoop::clear(Particles& p) {
     std::fill(p.force.begin(), p.force.end(), Vec3::Zero());
     std::fill(p.torque.begin(), p.torque.end(), Vec3::Zero());
   }  // the threads' buffers are zero: allocated so, and cleared by the sum that reads them (sum_threads)
+  if (touching_.size() != threads) touching_.resize(threads);
   friction_.assign(threads, 0.0), viscous_.assign(threads, 0.0), elastic_.assign(threads, 0.0);
   virial_.assign(threads, Vec3::Zero());
 }
@@ -78,7 +63,14 @@ void ForceLoop::add_contacts(Particles& p, NeighbourList& list, const ThreadSpli
     // a thread sums, and in which order, does not depend on the listed pairs that do not touch, so
     // the skin and the rebuild schedule leave the results' bits alone
     const auto [first, last] = split.range(list.pairs, n, omp_get_thread_num(), omp_get_num_threads());
-    for (std::size_t k = first; k < last; ++k) {
+    if (s.contact_kernel == ContactKernel::vector) {
+      const PairBatch batch{&p, &list, first, last, &box, mixed_.data(), materials_, s.tangential, s.damping,
+                            reduced_damping_mass, s.record_contacts, time, record_dt, ds_dt, &fo, &to, &touching_[tid]};
+      PairSums sums;
+      add_pair_contacts_lanes(s.lane_isa, batch, sums);
+      friction_sum += sums.friction, viscous_sum += sums.viscous, elastic_sum += sums.elastic, virial_sum += sums.virial;
+    }
+    for (std::size_t k = first; k < last && s.contact_kernel == ContactKernel::scalar; ++k) {
       const PairIndex pr = list.pairs[k];
       ContactState& st = list.state[k];
       ThorntonRandallState* tr = list.tr.empty() ? nullptr : &list.tr[k];
@@ -94,7 +86,7 @@ void ForceLoop::add_contacts(Particles& p, NeighbourList& list, const ThreadSpli
                        relative_velocity(p.velocity[i], p.angular_velocity[i], g.arm_i, p.velocity[j], p.angular_velocity[j], g.arm_j),
                        2 * reduced(p.radius[i], p.radius[j]),
                        reduced_damping_mass ? reduced(p.mass[i], p.mass[j]) : std::min(p.mass[i], p.mass[j]),
-                       pair_parameters(p, i, j),
+                       pair_of(pair_parameters(p, i, j)),
                        ds_dt,
                        s.tangential,
                        s.damping};
@@ -104,7 +96,7 @@ void ForceLoop::add_contacts(Particles& p, NeighbourList& list, const ThreadSpli
       fo[i] += cf.on_i, fo[j] -= cf.on_i;
       to[i] += g.arm_i.cross(cf.on_i), to[j] -= g.arm_j.cross(cf.on_i);
       friction_sum += cf.friction_work, viscous_sum += cf.viscous_work, elastic_sum += cf.elastic_energy;
-      virial_sum += affine_term(d, g.normal, cf.hertz_force, st);
+      virial_sum += affine_term(d, g.normal, cf.hertz_force, st.tangential_force);
     }
     // planes: each particle's own entries, no write conflicts
 #pragma omp for schedule(static)
@@ -118,11 +110,12 @@ void ForceLoop::add_contacts(Particles& p, NeighbourList& list, const ThreadSpli
           if (st.touching) release(st, tr);
           continue;
         }
+        const Vec3 zero = Vec3::Zero();  // the plane's velocity, spin and arm
         ContactInputs in{g,
-                         relative_velocity(p.velocity[i], p.angular_velocity[i], g.arm_i, Vec3::Zero(), Vec3::Zero(), Vec3::Zero()),
+                         relative_velocity(p.velocity[i], p.angular_velocity[i], g.arm_i, zero, zero, zero),
                          2 * p.radius[i],
                          p.mass[i],
-                         plane_mixed_[k][static_cast<std::size_t>(p.material[i])],
+                         pair_of(plane_mixed_[k][static_cast<std::size_t>(p.material[i])]),
                          ds_dt,
                          s.tangential,
                          s.damping};
@@ -184,7 +177,7 @@ void ForceLoop::recompute_affine_virial(const Particles& p, const NeighbourList&
       const ContactGeometry g = sphere_sphere(p.position[i], p.radius[i], p.position[i] + d, p.radius[j]);
       const double root = std::sqrt(2 * reduced(p.radius[i], p.radius[j]) * g.overlap);
       const HertzNormal h = hertz_normal(g.overlap, 2 * reduced(p.radius[i], p.radius[j]), pair_parameters(p, i, j).e_star, root);
-      sum += affine_term(d, g.normal, h.force, st);
+      sum += affine_term(d, g.normal, h.force, st.tangential_force);
     }
     total += sum;
   }

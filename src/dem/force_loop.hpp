@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "core/periodic_box.hpp"
+#include "dem/contact_lanes.hpp"
 #include "dem/contact_law.hpp"
 #include "dem/energy.hpp"
 #include "dem/material.hpp"
@@ -71,6 +72,7 @@ class ForceLoop {
   std::vector<std::vector<Vec3>> force_buffer_, torque_buffer_;  // per thread
   std::vector<double> friction_, viscous_, elastic_;             // per thread, this evaluation
   std::vector<Vec3> virial_;                                     // per thread, this evaluation
+  std::vector<TouchingPairs> touching_;                          // per thread, the vector kernel's scratch
   Vec3 affine_virial_ = Vec3::Zero();                            // of the last evaluation
 };
 

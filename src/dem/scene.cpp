@@ -38,7 +38,7 @@ Material read_material(const Reader& rd, const toml::table& t) {
 }
 
 const std::set<std::string> kSettingsKeys = {"dt", "safety", "tangential", "mass_damping", "gravity", "skin", "damping_components",
-                                            "damping_mass", "record_contacts"};
+                                            "damping_mass", "record_contacts", "contact_kernel"};
 
 void read_settings(const Reader& rd, const toml::table& t, Settings& s) {
   s.dt = rd.number(t, "dt").value_or(0.0);
@@ -59,6 +59,11 @@ void read_settings(const Reader& rd, const toml::table& t, Settings& s) {
     else if (*c == "tangential") s.damping = {false, true};
     else if (*c == "none") s.damping = {false, false};
     else rd.fail(*t.get("damping_components"), "damping_components must be normal+tangential, normal, tangential or none");
+  }
+  if (const auto k = rd.text(t, "contact_kernel")) {
+    if (*k == "scalar") s.contact_kernel = ContactKernel::scalar;
+    else if (*k == "vector") s.contact_kernel = ContactKernel::vector;
+    else rd.fail(*t.get("contact_kernel"), "contact_kernel must be \"scalar\" (one pair at a time) or \"vector\" (2-8 pairs at a time, by the CPU)");
   }
   if (const auto m = rd.text(t, "damping_mass")) {
     if (*m == "reduced") s.damping_mass = DampingMass::reduced;

@@ -97,7 +97,8 @@ struct Reader {
 Material read_material(const Reader& rd, const toml::table& t);
 
 /// The integrator keys of [run] (dt, safety, tangential, mass_damping, gravity, skin,
-/// damping_components, damping_mass, record_contacts); the caller checks the table's other keys.
+/// damping_components, damping_mass, record_contacts, contact_kernel); the caller checks the
+/// table's other keys.
 void read_settings(const Reader& rd, const toml::table& t, Settings& s);
 extern const std::set<std::string> kSettingsKeys;
 

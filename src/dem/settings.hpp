@@ -9,6 +9,9 @@ namespace shearperm::dem {
 /// The mass in a contact's dashpot C = β √(m k_n): the pair's reduced mass, or the lighter one's.
 enum class DampingMass { reduced, lighter };
 
+/// How the force loop takes the grain pairs: one at a time, or W at a time (contact_lanes.hpp).
+enum class ContactKernel { scalar, vector };
+
 /// The Verlet skin when Settings::skin is 0, as a fraction of the smallest radius.
 constexpr double kDefaultSkin = 0.2;
 
@@ -22,6 +25,8 @@ struct Settings {
   DampingOptions damping;
   DampingMass damping_mass = DampingMass::reduced;
   bool record_contacts = true;  // keep per-pair first time, duration, maxima (summary.json)
+  ContactKernel contact_kernel = ContactKernel::scalar;
+  LaneIsa lane_isa = LaneIsa::automatic;  // the vector kernel's level (tests and benchmarks pick one)
 };
 
 }  // namespace shearperm::dem
