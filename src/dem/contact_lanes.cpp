@@ -9,19 +9,42 @@
 namespace shearperm::dem {
 namespace {
 
-/// Lane `l` of a 3-vector of lanes, and the same set from an Eigen vector.
+/// Staging rows for the lanes: a block's inputs are written pair by pair into rows of W doubles,
+/// then each row is loaded as one vector (and the outputs the other way), which costs less than
+/// inserting every double into its vector lane by lane.
 template <int W>
-SHEARPERM_LANE_INLINE Vec3 lane(const LaneVec3<Lanes<W>>& v, int l) { return {v.x[l], v.y[l], v.z[l]}; }
-template <int W>
-SHEARPERM_LANE_INLINE void set_lane(LaneVec3<Lanes<W>>& v, int l, const Vec3& x) { v.x.set(l, x[0]), v.y.set(l, x[1]), v.z.set(l, x[2]); }
-template <int W>
-SHEARPERM_LANE_INLINE void set_mask_lane(LaneMask<W>& m, int l, bool on) { m.bits[l] = on ? -1 : 0; }
+struct Rows {
+  alignas(64) double row[48][W];
+  SHEARPERM_LANE_INLINE void put(int r, int l, double x) { row[r][l] = x; }
+  SHEARPERM_LANE_INLINE void put(int r, int l, const Vec3& x) { row[r][l] = x[0], row[r + 1][l] = x[1], row[r + 2][l] = x[2]; }
+  SHEARPERM_LANE_INLINE Lanes<W> lanes(int r) const {
+    Lanes<W> out;
+    std::memcpy(&out.v, row[r], sizeof out.v);
+    return out;
+  }
+  SHEARPERM_LANE_INLINE LaneVec3<Lanes<W>> vec(int r) const { return {lanes(r), lanes(r + 1), lanes(r + 2)}; }
+  SHEARPERM_LANE_INLINE void store(int r, const Lanes<W>& x) { std::memcpy(row[r], &x.v, sizeof x.v); }
+  SHEARPERM_LANE_INLINE void store(int r, const LaneVec3<Lanes<W>>& x) { store(r, x.x), store(r + 1, x.y), store(r + 2, x.z); }
+  SHEARPERM_LANE_INLINE Vec3 vec3(int r, int l) const { return {row[r][l], row[r + 1][l], row[r + 2][l]}; }
+};
+
+/// The rows of a block's inputs and outputs.
+enum Row : int {
+  // inputs
+  kXi = 0, kD = 3, kVi = 6, kWi = 9, kVj = 12, kWj = 15, kRi = 18, kRj, kMi, kMj, kEStar, kGStar, kFriction, kDamping,
+  kTangential = 26, kTangentialEnergy = 29, kNormalForce, kSliding, kBranch, kAxis = 33, kTurningLoad = 36, kTurningUnload,
+  kPreviousNormal,
+  // outputs (over the inputs, once these are loaded)
+  kOnI = 0, kTorqueI = 3, kTorqueJ = 6, kVirial = 9, kOverlap = 12, kFrictionWork, kViscousWork, kElastic
+};
 
 /// Pass 1: release the listed pairs that do not touch, list the ones that do (in list order).
 void gather_touching(const PairBatch& b, TouchingPairs& out) {
   const Particles& p = *b.particles;
   NeighbourList& list = *b.list;
-  out.clear();
+  const std::size_t listed = b.last - b.first;
+  if (out.pair.size() < listed) out.pair.resize(listed), out.dx.resize(listed), out.dy.resize(listed), out.dz.resize(listed);
+  std::size_t n = 0;
   for (std::size_t k = b.first; k < b.last; ++k) {
     const auto i = static_cast<std::size_t>(list.pairs[k].i), j = static_cast<std::size_t>(list.pairs[k].j);
     const Vec3 d = b.box->minimum_image_wrapped(p.position[j] - p.position[i]);
@@ -30,9 +53,10 @@ void gather_touching(const PairBatch& b, TouchingPairs& out) {
       if (list.state[k].touching) release(list.state[k], list.tr.empty() ? nullptr : &list.tr[k]);
       continue;
     }
-    out.pair.push_back(static_cast<std::uint32_t>(k));
-    out.dx.push_back(d[0]), out.dy.push_back(d[1]), out.dz.push_back(d[2]);
+    out.pair[n] = static_cast<std::uint32_t>(k), out.dx[n] = d[0], out.dy[n] = d[1], out.dz[n] = d[2];
+    ++n;
   }
+  out.count = n;
 }
 
 /// Pass 2 for W lanes: the touching pairs [start, start + count) of `t` (count ≤ W; the lanes past
@@ -44,64 +68,77 @@ SHEARPERM_LANE_INLINE void step_block(const PairBatch& b, const TouchingPairs& t
   const Particles& p = *b.particles;
   NeighbourList& list = *b.list;
   const bool with_tr = !list.tr.empty();
-  V xi, d, vi, wi, vj, wj;
-  R ri, rj, mi, mj, e_star, g_star, friction, damping;
-  ContactStateOf<R> st;
-  ThorntonRandallStateOf<R> tr;
-  for (int l = 0; l < W; ++l) {  // load lane by lane
+  Rows<W> rows;
+  for (int l = 0; l < W; ++l) {  // stage the inputs pair by pair
     const std::size_t n = start + static_cast<std::size_t>(std::min(l, count - 1));
     const std::size_t k = t.pair[n];
     const auto i = static_cast<std::size_t>(list.pairs[k].i), j = static_cast<std::size_t>(list.pairs[k].j);
-    set_lane(xi, l, p.position[i]), set_lane(d, l, Vec3(t.dx[n], t.dy[n], t.dz[n]));
-    set_lane(vi, l, p.velocity[i]), set_lane(wi, l, p.angular_velocity[i]);
-    set_lane(vj, l, p.velocity[j]), set_lane(wj, l, p.angular_velocity[j]);
-    ri.set(l, p.radius[i]), rj.set(l, p.radius[j]), mi.set(l, p.mass[i]), mj.set(l, p.mass[j]);
+    rows.put(kXi, l, p.position[i]), rows.put(kD, l, t.dx[n]), rows.put(kD + 1, l, t.dy[n]), rows.put(kD + 2, l, t.dz[n]);
+    rows.put(kVi, l, p.velocity[i]), rows.put(kWi, l, p.angular_velocity[i]);
+    rows.put(kVj, l, p.velocity[j]), rows.put(kWj, l, p.angular_velocity[j]);
+    rows.put(kRi, l, p.radius[i]), rows.put(kRj, l, p.radius[j]), rows.put(kMi, l, p.mass[i]), rows.put(kMj, l, p.mass[j]);
     const PairParameters& pp = b.mixed[static_cast<std::size_t>(p.material[i]) * b.materials + static_cast<std::size_t>(p.material[j])];
-    e_star.set(l, pp.e_star), g_star.set(l, pp.g_star), friction.set(l, pp.friction), damping.set(l, pp.damping);
+    rows.put(kEStar, l, pp.e_star), rows.put(kGStar, l, pp.g_star), rows.put(kFriction, l, pp.friction), rows.put(kDamping, l, pp.damping);
     const ContactState& s = list.state[k];
-    set_lane(st.tangential_force, l, s.tangential_force);
-    st.tangential_energy.set(l, s.tangential_energy), st.normal_force.set(l, s.normal_force);
-    set_mask_lane(st.sliding, l, s.sliding), set_mask_lane(st.touching, l, true);
+    rows.put(kTangential, l, s.tangential_force), rows.put(kTangentialEnergy, l, s.tangential_energy);
+    rows.put(kNormalForce, l, s.normal_force), rows.put(kSliding, l, s.sliding ? 1.0 : 0.0);
     if (with_tr) {
       const ThorntonRandallState& m = list.tr[k];
-      tr.branch.set(l, static_cast<double>(m.branch)), set_lane(tr.axis, l, m.axis);
-      tr.turning_load.set(l, m.turning_load), tr.turning_unload.set(l, m.turning_unload), tr.previous_normal.set(l, m.previous_normal);
+      rows.put(kBranch, l, static_cast<double>(m.branch)), rows.put(kAxis, l, m.axis);
+      rows.put(kTurningLoad, l, m.turning_load), rows.put(kTurningUnload, l, m.turning_unload), rows.put(kPreviousNormal, l, m.previous_normal);
     }
   }
+  const V xi = rows.vec(kXi), d = rows.vec(kD);
+  const R ri = rows.lanes(kRi), rj = rows.lanes(kRj), mi = rows.lanes(kMi), mj = rows.lanes(kMj);
+  ContactStateOf<R> st;
+  st.tangential_force = rows.vec(kTangential), st.tangential_energy = rows.lanes(kTangentialEnergy);
+  st.normal_force = rows.lanes(kNormalForce), st.sliding = rows.lanes(kSliding) > 0.0, st.touching = true_mask<R>();
+  ThorntonRandallStateOf<R> tr;
+  if (with_tr)
+    tr = {rows.lanes(kBranch), rows.vec(kAxis), rows.lanes(kTurningLoad), rows.lanes(kTurningUnload), rows.lanes(kPreviousNormal)};
   // the one-pair loop's geometry: j's centre at x_i + d, the branch taken back from the two
   const ContactGeometryOf<R> g = sphere_sphere<R>(xi, ri, xi + d, rj);
   const ContactInputsOf<R> in{g,
-                              relative_velocity(vi, wi, g.arm_i, vj, wj, g.arm_j),
+                              relative_velocity(rows.vec(kVi), rows.vec(kWi), g.arm_i, rows.vec(kVj), rows.vec(kWj), g.arm_j),
                               2.0 * reduced(ri, rj),
                               b.reduced_damping_mass ? reduced(mi, mj) : min_of(mi, mj),
-                              {e_star, g_star, friction, damping},
+                              {rows.lanes(kEStar), rows.lanes(kGStar), rows.lanes(kFriction), rows.lanes(kDamping)},
                               b.ds_dt,
                               b.tangential,
                               b.damping};
   const ContactForceOf<R> cf = contact_force<R>(in, st, with_tr ? &tr : nullptr);
-  const V torque_i = g.arm_i.cross(cf.on_i), torque_j = g.arm_j.cross(cf.on_i);
-  const V virial = affine_term(d, g.normal, cf.hertz_force, st.tangential_force);
+  // stage the outputs (over the inputs), then write them back pair by pair, in list order
+  rows.store(kOnI, cf.on_i), rows.store(kTorqueI, g.arm_i.cross(cf.on_i)), rows.store(kTorqueJ, g.arm_j.cross(cf.on_i));
+  rows.store(kVirial, affine_term(d, g.normal, cf.hertz_force, st.tangential_force)), rows.store(kOverlap, g.overlap);
+  rows.store(kFrictionWork, cf.friction_work), rows.store(kViscousWork, cf.viscous_work), rows.store(kElastic, cf.elastic_energy);
+  rows.store(kTangential, st.tangential_force), rows.store(kTangentialEnergy, st.tangential_energy);
+  rows.store(kNormalForce, st.normal_force), rows.store(kSliding, select(st.sliding, R(1.0), R(0.0)));
+  if (with_tr) {
+    rows.store(kBranch, tr.branch), rows.store(kAxis, tr.axis);
+    rows.store(kTurningLoad, tr.turning_load), rows.store(kTurningUnload, tr.turning_unload), rows.store(kPreviousNormal, tr.previous_normal);
+  }
   std::vector<Vec3>& fo = *b.force;
   std::vector<Vec3>& to = *b.torque;
-  for (int l = 0; l < count; ++l) {  // write back pair by pair, in list order
+  for (int l = 0; l < count; ++l) {
     const std::size_t k = t.pair[start + static_cast<std::size_t>(l)];
     const auto i = static_cast<std::size_t>(list.pairs[k].i), j = static_cast<std::size_t>(list.pairs[k].j);
     ContactState& s = list.state[k];
-    s.tangential_force = lane(st.tangential_force, l);
-    s.tangential_energy = st.tangential_energy[l], s.normal_force = st.normal_force[l];
-    s.sliding = st.sliding[l], s.touching = true;
+    s.tangential_force = rows.vec3(kTangential, l);
+    s.tangential_energy = rows.row[kTangentialEnergy][l], s.normal_force = rows.row[kNormalForce][l];
+    s.sliding = rows.row[kSliding][l] != 0.0, s.touching = true;
     if (with_tr) {
       ThorntonRandallState& m = list.tr[k];
-      m.branch = static_cast<TangentialBranch>(static_cast<int>(tr.branch[l]));
-      m.axis = lane(tr.axis, l);
-      m.turning_load = tr.turning_load[l], m.turning_unload = tr.turning_unload[l], m.previous_normal = tr.previous_normal[l];
+      m.branch = static_cast<TangentialBranch>(static_cast<int>(rows.row[kBranch][l]));
+      m.axis = rows.vec3(kAxis, l);
+      m.turning_load = rows.row[kTurningLoad][l], m.turning_unload = rows.row[kTurningUnload][l];
+      m.previous_normal = rows.row[kPreviousNormal][l];
     }
-    if (b.record_contacts) record_touch(list.history[k], g.overlap[l], s.normal_force, b.time, b.record_dt);
-    const Vec3 f = lane(cf.on_i, l);
+    if (b.record_contacts) record_touch(list.history[k], rows.row[kOverlap][l], s.normal_force, b.time, b.record_dt);
+    const Vec3 f = rows.vec3(kOnI, l);
     fo[i] += f, fo[j] -= f;
-    to[i] += lane(torque_i, l), to[j] -= lane(torque_j, l);
-    sums.friction += cf.friction_work[l], sums.viscous += cf.viscous_work[l], sums.elastic += cf.elastic_energy[l];
-    sums.virial += lane(virial, l);
+    to[i] += rows.vec3(kTorqueI, l), to[j] -= rows.vec3(kTorqueJ, l);
+    sums.friction += rows.row[kFrictionWork][l], sums.viscous += rows.row[kViscousWork][l], sums.elastic += rows.row[kElastic][l];
+    sums.virial += rows.vec3(kVirial, l);
   }
 }
 
@@ -109,7 +146,7 @@ template <int W>
 SHEARPERM_LANE_INLINE void pair_contacts(const PairBatch& b, PairSums& sums) {
   TouchingPairs& touching = *b.touching;
   gather_touching(b, touching);
-  const std::size_t n = touching.pair.size();
+  const std::size_t n = touching.count;
   for (std::size_t start = 0; start < n; start += W)
     step_block<W>(b, touching, start, static_cast<int>(std::min<std::size_t>(W, n - start)), sums);
 }

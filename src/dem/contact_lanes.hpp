@@ -33,12 +33,13 @@ std::string lane_isa_name(LaneIsa isa);
 /// Contacts processed together at a level (2, 4, 8).
 int lane_width(LaneIsa isa);
 
-/// The touching pairs of a batch, compacted (structure of arrays): list index and branch i → j.
-/// Each thread keeps its own between steps (ForceLoop), so no step allocates.
+/// The touching pairs of a batch, compacted (structure of arrays): list index and branch i → j,
+/// the first `count` entries. Each thread keeps its own between steps (ForceLoop), sized to the
+/// listed pairs, so no step allocates.
 struct TouchingPairs {
   std::vector<std::uint32_t> pair;
   std::vector<double> dx, dy, dz;
-  void clear() { pair.clear(), dx.clear(), dy.clear(), dz.clear(); }
+  std::size_t count = 0;
 };
 
 /// One thread's grain pairs for the kernel: pairs [first, last) of `list`, forces and torques into
