@@ -146,3 +146,22 @@ TEST(VectorKernel, SameForcesAndStatesAsThePairByPairLoopAtEveryLevel) {
   }
   omp_set_num_threads(max_threads);
 }
+
+TEST(VectorKernel, ASavedRunResumesBitForBit) {
+  // the kernel keeps no state of its own between steps (its touching list is remade every step),
+  // so a run saved and loaded continues with the same bits as one that never stopped
+  SimpleShear run = make_shear(ContactKernel::vector, LaneIsa::automatic);
+  for (int k = 0; k < 200; ++k) run.step();
+  std::ostringstream saved;
+  run.save(saved);
+  for (int k = 0; k < 100; ++k) run.step();
+  std::ostringstream straight;
+  run.save(straight);
+  SimpleShear resumed = make_shear(ContactKernel::vector, LaneIsa::automatic);
+  std::istringstream in(saved.str());
+  resumed.load(in);
+  for (int k = 0; k < 100; ++k) resumed.step();
+  std::ostringstream after_resume;
+  resumed.save(after_resume);
+  EXPECT_EQ(after_resume.str(), straight.str());
+}
