@@ -184,7 +184,8 @@ template <class R>
   const V f_new = select(sliding, limited.force, trial);
   const R work_on_spring = -0.5 * (previous + f_new).dot(ds);
   if (use_tr) thornton_randall_slid(sliding, limited.force, tr_next);
-  const R stored = select(k_s > 0.0, R(f_new.squaredNorm() / (2.0 * k_s)), R(0.0));
+  R stored = R(0.0);  // only sliding contacts use it: its division only when some contact slides
+  if (any_of(sliding)) stored = select(k_s > 0.0, R(f_new.squaredNorm() / (2.0 * k_s)), R(0.0));
   const R friction_work = select(sliding, R(work_on_spring - (stored - st.tangential_energy)), R(0.0));
   st.tangential_energy = select(sliding, stored, R(st.tangential_energy + work_on_spring));
   const V tangential_visc = select(sliding, V(V::Zero()), dashpot);

@@ -77,8 +77,10 @@ SHEARPERM_LANE_INLINE R thornton_randall_theta(BranchOf<R> b, R t, R t_star, R t
 /// the initial stiffness k_s, μ and the current normal force. Updates the branch memory; the
 /// Coulomb cap is applied by the caller (coulomb_limit), which reports sliding back through
 /// thornton_randall_slid.
+/// Not forced inline: the one-contact force loop runs faster calling it (as before it was a
+/// template); the lane kernels flatten it into themselves anyway.
 template <class R>
-SHEARPERM_LANE_INLINE Vec3Of<R> thornton_randall_trial(const Vec3Of<R>& previous, const Vec3Of<R>& ds, R k_s, R friction, R normal,
+inline Vec3Of<R> thornton_randall_trial(const Vec3Of<R>& previous, const Vec3Of<R>& ds, R k_s, R friction, R normal,
                                                        ThorntonRandallStateOf<R>& st) {
   using V = Vec3Of<R>;
   using M = MaskOf<R>;
@@ -90,7 +92,8 @@ SHEARPERM_LANE_INLINE Vec3Of<R> thornton_randall_trial(const Vec3Of<R>& previous
   // no axis and no push: nothing to load along (the force stays, the memory too)
   const M idle = no_axis && push.squaredNorm() == 0.0;
   if (all_of(idle)) return previous;
-  st.axis = select(no_axis && !idle, select(previous.squaredNorm() > 0.0, normalized(previous), normalized(push)), st.axis);
+  const M takes_axis = no_axis && !idle;  // a first loading: rare, so its square roots only when some contact needs them
+  if (any_of(takes_axis)) st.axis = select(takes_axis, select(previous.squaredNorm() > 0.0, normalized(previous), normalized(push)), st.axis);
   R t = previous.dot(st.axis);
   const R along = push.dot(st.axis);
   // branch changes at reversals (an idle contact has no axis, so it is virgin and along = 0)
@@ -120,6 +123,7 @@ SHEARPERM_LANE_INLINE Vec3Of<R> thornton_randall_trial(const Vec3Of<R>& previous
 /// After gross sliding (where `slid`) the memory is cleared: the next reversal unloads from T* = μN.
 template <class R>
 SHEARPERM_LANE_INLINE void thornton_randall_slid(MaskOf<R> slid, const Vec3Of<R>& force, ThorntonRandallStateOf<R>& st) {
+  if (!any_of(slid)) return;
   st.branch = select(slid, branch_value<R>(TangentialBranch::virgin), st.branch);
   st.axis = select(slid && force.squaredNorm() > 0.0, normalized(force), st.axis);
 }
