@@ -1,7 +1,7 @@
-// The force loop's thread split on the shear's own geometry: above the World's 2,048-grain
-// threshold, with y bounded by the platens (so the spatial sort takes the non-periodic axis
-// slowest, dem/world.cpp sort_axes), one thread against two give the same force and torque on
-// every grain to 1e-12 of the largest force, and the grains' forces sum to zero (Newton's third
+// The force loop's thread split on the shear's own geometry, for both contact kernels (scalar and
+// vector, dem/contact_lanes.hpp): above the World's 2,048-grain threshold, with y bounded by the
+// platens (so the spatial sort takes the non-periodic axis slowest, dem/world.cpp sort_axes), one
+// thread against two give the same force and torque on every grain to 1e-12 of the largest force, and the grains' forces sum to zero (Newton's third
 // law: the platens are grains, there is no gravity, no mass damping and no external force).
 #include <omp.h>
 
@@ -45,11 +45,12 @@ struct Sheared {
   std::vector<Vec3> force, torque;  // by original grain number
 };
 
-SimpleShear make_shear() {
+SimpleShear make_shear(ContactKernel kernel) {
   PeriodicBox cell;
   const Particles grains = lattice(cell);
   Settings s;
   s.safety = 0.3;
+  s.contact_kernel = kernel;
   s.record_contacts = false;
   ShearSettings sh;
   sh.platen_thickness = 2 * kPitch;
@@ -59,9 +60,9 @@ SimpleShear make_shear() {
 
 /// One step on `threads` threads from the saved state `sheared` (a trajectory is chaotic: round-off
 /// of another summation order grows, so the two thread counts are compared on the same state).
-Sheared step_on(int threads, const std::string& sheared) {
+Sheared step_on(int threads, const std::string& sheared, ContactKernel kernel) {
   omp_set_num_threads(threads);
-  SimpleShear test = make_shear();
+  SimpleShear test = make_shear(kernel);
   std::istringstream in(sheared);
   test.load(in);
   test.step();
@@ -79,12 +80,14 @@ Sheared step_on(int threads, const std::string& sheared) {
 TEST(ThreadSplit, TwoThreadsGiveOneThreadsForcesOnTheShearGeometry) {
   const int max_threads = omp_get_max_threads();
   ASSERT_GE(kNx * kNy * kNz, 2048) << "below the World's threshold the force loop runs on one thread";
+  for (const ContactKernel kernel : {ContactKernel::scalar, ContactKernel::vector}) {
+  SCOPED_TRACE(kernel == ContactKernel::scalar ? "scalar kernel" : "vector kernel");
   omp_set_num_threads(1);
-  SimpleShear start = make_shear();
+  SimpleShear start = make_shear(kernel);
   for (int k = 0; k < 400; ++k) start.step();
   std::ostringstream saved;
   start.save(saved);
-  const Sheared one = step_on(1, saved.str()), two = step_on(2, saved.str());
+  const Sheared one = step_on(1, saved.str(), kernel), two = step_on(2, saved.str(), kernel);
   omp_set_num_threads(max_threads);
   double largest = 0, sum_norm = 0;
   Vec3 sum = Vec3::Zero();
@@ -102,4 +105,5 @@ TEST(ThreadSplit, TwoThreadsGiveOneThreadsForcesOnTheShearGeometry) {
   EXPECT_GT(loaded, one.force.size() * 4 / 5);  // a contact network, not a gas
   // every contact force acts on two grains with opposite signs: the sum is round-off of the sum
   EXPECT_LE(sum.norm(), 1e-12 * sum_norm) << "sum of all grain forces " << sum.transpose();
+  }
 }
