@@ -108,6 +108,7 @@ template <class R>
 SHEARPERM_LANE_INLINE Vec3Of<R> into_tangent_plane(const Vec3Of<R>& f, const Vec3Of<R>& n) {
   using V = Vec3Of<R>;
   const R size2 = f.squaredNorm();
+  if (all_of(size2 == 0.0)) return f;  // new contacts: nothing to turn
   const V projected = f - f.dot(n) * n;
   const R p2 = projected.squaredNorm();
   const V turned = select(p2 > 0.0, V(projected * sqrt_of(size2 / p2)), V(V::Zero()));
@@ -161,19 +162,24 @@ template <class R>
 
   const M without_friction = in.pair.friction == 0.0;
   if (all_of(without_friction)) return frictionless(in, hertz, normal_visc, st);  // the compaction's contacts
-  const bool mixed = any_of(without_friction);  // lanes only: some frictionless, some not
-  ContactStateOf<R> st_frictionless = st;
+  // lanes only: some frictionless, some not. Their lanes' numbers are kept aside, and their
+  // Thornton-Randall memory as it was (the trial below steps every lane's memory in place)
+  const bool mixed = any_of(without_friction);
+  ContactStateOf<R> st_frictionless;
   ContactForceOf<R> out_frictionless;
-  if (mixed) out_frictionless = frictionless(in, hertz, normal_visc, st_frictionless);
+  ThorntonRandallStateOf<R> tr_before;
+  if (mixed) {
+    st_frictionless = st;
+    out_frictionless = frictionless(in, hertz, normal_visc, st_frictionless);
+    if (tr) tr_before = *tr;
+  }
 
   // tangential: elastic trial by the chosen law, its dashpot, then Coulomb's limit on the two together
   // (a dashpot force alone may not exceed μN either; LIGGGHTS does the same)
   const R k_s = mindlin_stiffness(in.geometry.overlap, in.pair.g_star, root);
   const V previous = into_tangent_plane<R>(st.tangential_force, n);
   const bool use_tr = in.tangential == TangentialModel::thornton_randall && tr;
-  ThorntonRandallStateOf<R> tr_next;
-  if (use_tr) tr_next = *tr;
-  const V trial = use_tr ? thornton_randall_trial(previous, ds, k_s, in.pair.friction, normal_total, tr_next) : mindlin_trial(previous, ds, k_s);
+  const V trial = use_tr ? thornton_randall_trial(previous, ds, k_s, in.pair.friction, normal_total, *tr) : mindlin_trial(previous, ds, k_s);
   const V dashpot = dashpot_force(c, v_tangential, in.damping.tangential);
   const LimitedOf<R> limited = coulomb_limit<R>(trial + dashpot, in.pair.friction, normal_total);
   const M sliding = limited.sliding;
@@ -183,7 +189,7 @@ template <class R>
   // dissipated by friction. The dashpot is off while sliding: the whole force sits at μN.
   const V f_new = select(sliding, limited.force, trial);
   const R work_on_spring = -0.5 * (previous + f_new).dot(ds);
-  if (use_tr) thornton_randall_slid(sliding, limited.force, tr_next);
+  if (use_tr) thornton_randall_slid(sliding, limited.force, *tr);
   R stored = R(0.0);  // only sliding contacts use it: its division only when some contact slides
   if (any_of(sliding)) stored = select(k_s > 0.0, R(f_new.squaredNorm() / (2.0 * k_s)), R(0.0));
   const R friction_work = select(sliding, R(work_on_spring - (stored - st.tangential_energy)), R(0.0));
@@ -199,8 +205,8 @@ template <class R>
   st.normal_force = hertz.force - normal_visc.dot(n);  // along -n on i (may be < 0 at the very end)
   out.elastic_energy = hertz.energy + st.tangential_energy;
   out.hertz_force = hertz.force;
-  if (use_tr) *tr = mixed ? select(without_friction, *tr, tr_next) : tr_next;
   if (!mixed) return out;
+  if (use_tr) *tr = select(without_friction, tr_before, *tr);
   st = select(without_friction, st_frictionless, st);
   return select(without_friction, out_frictionless, out);
 }
