@@ -43,18 +43,17 @@ void gather_touching(const PairBatch& b, TouchingPairs& out) {
   const Particles& p = *b.particles;
   NeighbourList& list = *b.list;
   const std::size_t listed = b.last - b.first;
-  if (out.pair.size() < listed) out.pair.resize(listed), out.dx.resize(listed), out.dy.resize(listed), out.dz.resize(listed);
+  if (out.pair.size() < listed + 1) out.pair.resize(listed + 1), out.dx.resize(listed + 1), out.dy.resize(listed + 1), out.dz.resize(listed + 1);
   std::size_t n = 0;
   for (std::size_t k = b.first; k < b.last; ++k) {
     const auto i = static_cast<std::size_t>(list.pairs[k].i), j = static_cast<std::size_t>(list.pairs[k].j);
     const Vec3 d = b.box->minimum_image_wrapped(p.position[j] - p.position[i]);
     const double reach = p.radius[i] + p.radius[j];
-    if (d.squaredNorm() >= reach * reach) {  // most listed pairs are only near
-      if (list.state[k].touching) release(list.state[k], list.tr.empty() ? nullptr : &list.tr[k]);
-      continue;
-    }
+    const bool touching = !(d.squaredNorm() >= reach * reach);
+    // written always, kept when touching: no branch on a test that goes either way pair by pair
     out.pair[n] = static_cast<std::uint32_t>(k), out.dx[n] = d[0], out.dy[n] = d[1], out.dz[n] = d[2];
-    ++n;
+    n += touching ? 1 : 0;
+    if (!touching & list.state[k].touching) release(list.state[k], list.tr.empty() ? nullptr : &list.tr[k]);  // rare
   }
   out.count = n;
 }
