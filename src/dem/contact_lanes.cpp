@@ -28,10 +28,21 @@ struct Rows {
   SHEARPERM_LANE_INLINE Vec3 vec3(int r, int l) const { return {row[r][l], row[r + 1][l], row[r + 2][l]}; }
 };
 
+/// The widest block (AVX-512's 8 lanes).
+constexpr std::size_t kMaxLanes = 8;
+
+/// W consecutive doubles as lanes.
+template <int W>
+SHEARPERM_LANE_INLINE Lanes<W> load_lanes(const double* x) {
+  Lanes<W> out;
+  std::memcpy(&out.v, x, sizeof out.v);
+  return out;
+}
+
 /// The rows of a block's inputs and outputs.
 enum Row : int {
   // inputs
-  kXi = 0, kD = 3, kVi = 6, kWi = 9, kVj = 12, kWj = 15, kRi = 18, kRj, kMi, kMj, kEStar, kGStar, kFriction, kDamping,
+  kXi = 0, kVi = 6, kWi = 9, kVj = 12, kWj = 15, kRi = 18, kRj, kMi, kMj, kEStar, kGStar, kFriction, kDamping,
   kTangential = 26, kTangentialEnergy = 29, kNormalForce, kSliding, kBranch, kAxis = 33, kTurningLoad = 36, kTurningUnload,
   kPreviousNormal,
   // outputs (over the inputs, once these are loaded)
@@ -43,7 +54,10 @@ void gather_touching(const PairBatch& b, TouchingPairs& out) {
   const Particles& p = *b.particles;
   NeighbourList& list = *b.list;
   const std::size_t listed = b.last - b.first;
-  if (out.pair.size() < listed + 1) out.pair.resize(listed + 1), out.dx.resize(listed + 1), out.dy.resize(listed + 1), out.dz.resize(listed + 1);
+  // room for a whole block past the last pair: a block loads its branch vectors as W consecutive
+  // doubles (the lanes past its count read what lies there and are never written back)
+  const std::size_t room = listed + kMaxLanes;
+  if (out.pair.size() < room) out.pair.resize(room), out.dx.resize(room), out.dy.resize(room), out.dz.resize(room);
   std::size_t n = 0;
   for (std::size_t k = b.first; k < b.last; ++k) {
     const auto i = static_cast<std::size_t>(list.pairs[k].i), j = static_cast<std::size_t>(list.pairs[k].j);
@@ -72,7 +86,7 @@ SHEARPERM_LANE_INLINE void step_block(const PairBatch& b, const TouchingPairs& t
     const std::size_t n = start + static_cast<std::size_t>(std::min(l, count - 1));
     const std::size_t k = t.pair[n];
     const auto i = static_cast<std::size_t>(list.pairs[k].i), j = static_cast<std::size_t>(list.pairs[k].j);
-    rows.put(kXi, l, p.position[i]), rows.put(kD, l, t.dx[n]), rows.put(kD + 1, l, t.dy[n]), rows.put(kD + 2, l, t.dz[n]);
+    rows.put(kXi, l, p.position[i]);
     rows.put(kVi, l, p.velocity[i]), rows.put(kWi, l, p.angular_velocity[i]);
     rows.put(kVj, l, p.velocity[j]), rows.put(kWj, l, p.angular_velocity[j]);
     rows.put(kRi, l, p.radius[i]), rows.put(kRj, l, p.radius[j]), rows.put(kMi, l, p.mass[i]), rows.put(kMj, l, p.mass[j]);
@@ -87,7 +101,7 @@ SHEARPERM_LANE_INLINE void step_block(const PairBatch& b, const TouchingPairs& t
       rows.put(kTurningLoad, l, m.turning_load), rows.put(kTurningUnload, l, m.turning_unload), rows.put(kPreviousNormal, l, m.previous_normal);
     }
   }
-  const V xi = rows.vec(kXi), d = rows.vec(kD);
+  const V xi = rows.vec(kXi), d{load_lanes<W>(&t.dx[start]), load_lanes<W>(&t.dy[start]), load_lanes<W>(&t.dz[start])};
   const R ri = rows.lanes(kRi), rj = rows.lanes(kRj), mi = rows.lanes(kMi), mj = rows.lanes(kMj);
   ContactStateOf<R> st;
   st.tangential_force = rows.vec(kTangential), st.tangential_energy = rows.lanes(kTangentialEnergy);
