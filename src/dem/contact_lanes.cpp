@@ -12,9 +12,11 @@ namespace {
 /// Staging rows for the lanes: a block's inputs are written pair by pair into rows of W doubles,
 /// then each row is loaded as one vector (and the outputs the other way), which costs less than
 /// inserting every double into its vector lane by lane.
+constexpr int kRowCount = 36;  // Row's inputs (checked below)
+
 template <int W>
 struct Rows {
-  alignas(64) double row[48][W];
+  alignas(64) double row[kRowCount][W];
   SHEARPERM_LANE_INLINE void put(int r, int l, double x) { row[r][l] = x; }
   SHEARPERM_LANE_INLINE void put(int r, int l, const Vec3& x) { row[r][l] = x[0], row[r + 1][l] = x[1], row[r + 2][l] = x[2]; }
   SHEARPERM_LANE_INLINE Lanes<W> lanes(int r) const {
@@ -39,15 +41,18 @@ SHEARPERM_LANE_INLINE Lanes<W> load_lanes(const double* x) {
   return out;
 }
 
-/// The rows of a block's inputs and outputs.
+/// The rows of a block's inputs and outputs (a 3-vector takes three).
 enum Row : int {
   // inputs
-  kXi = 0, kVi = 6, kWi = 9, kVj = 12, kWj = 15, kRi = 18, kRj, kMi, kMj, kEStar, kGStar, kFriction, kDamping,
-  kTangential = 26, kTangentialEnergy = 29, kNormalForce, kSliding, kBranch, kAxis = 33, kTurningLoad = 36, kTurningUnload,
+  kXi = 0, kVi = 3, kWi = 6, kVj = 9, kWj = 12, kRi = 15, kRj, kMi, kMj, kEStar, kGStar, kFriction, kDamping,
+  kTangential = 23, kTangentialEnergy = 26, kNormalForce, kSliding, kBranch, kAxis = 30, kTurningLoad = 33, kTurningUnload,
   kPreviousNormal,
-  // outputs (over the inputs, once these are loaded)
-  kOnI = 0, kTorqueI = 3, kTorqueJ = 6, kVirial = 9, kOverlap = 12, kFrictionWork, kViscousWork, kElastic
+  kInputRows,
+  // outputs (over the inputs, once these are loaded; the contact states go back to their own rows)
+  kOnI = 0, kTorqueI = 3, kTorqueJ = 6, kVirial = 9, kOverlap = 12, kFrictionWork, kViscousWork, kElastic, kOutputsEnd
 };
+static_assert(kOutputsEnd <= kTangential, "the outputs must not overwrite the contact states' rows");
+static_assert(kInputRows <= kRowCount, "Rows holds every input row");
 
 /// Pass 1: release the listed pairs that do not touch, list the ones that do (in list order).
 void gather_touching(const PairBatch& b, TouchingPairs& out) {
