@@ -10,11 +10,14 @@ touch a row (e.g. the voxel for the compaction's porosity) gives the same value 
 two ensembles share that stage; it is shown as a dash.
 
 Usage: /usr/bin/python3 bench/attribution.py REFERENCE_ENS --cause "gradation: log-normal=ENS"
-       [--cause "voxel: 0.05 mm=ENS" ...] [--json REFERENCE_ENS/attribution.json]
+       [--cause "voxel: 0.05 mm=ENS" ...] [--json REFERENCE_ENS/attribution.json] [--overlap]
 REFERENCE_ENS and each ENS are ensemble directories holding ensemble.json. Prints the Markdown table
 of docs/validation.md ("Attribution of the misses"); each row also says whether the reference
 ensemble's 95% interval holds the paper's value. --json REFERENCE_ENS/attribution.json puts the table
 in the ensemble's report too (`shearperm ensemble REFERENCE_ENS --seeds ...` or report/ensemble.py).
+Each cause's entry in the JSON also says whether each ensemble's mean lies in the other's 95%
+interval (`means_within_each_others_ci95`, the test of "the same statistics" for a change that
+should not move them, such as another contact kernel); --overlap marks those cells ≈ in the table.
 """
 import argparse
 import json
@@ -48,11 +51,19 @@ def change(ref, alt):
     return delta, se, p
 
 
+def within_each_others_ci95(ref, alt):
+    """Whether alt's mean lies in ref's 95% interval and ref's in alt's (None where one lacks it)."""
+    if ref is None or alt is None or not ref.get("ci95") or not alt.get("ci95") or ref.get("mean") is None or alt.get("mean") is None:
+        return None
+    return ref["ci95"][0] <= alt["mean"] <= ref["ci95"][1] and alt["ci95"][0] <= ref["mean"] <= alt["ci95"][1]
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("reference")
     ap.add_argument("--cause", action="append", default=[], help='"LABEL=ENS": an ensemble that differs from the reference in that cause alone')
     ap.add_argument("--json")
+    ap.add_argument("--overlap", action="store_true", help="mark ≈ where each mean lies in the other's 95%% interval")
     args = ap.parse_args()
     ref = rows_of(args.reference)
     causes = []
@@ -75,8 +86,10 @@ def main():
                 cells.append("n/a")
                 continue
             delta, se, p = ch
-            row["causes"][label] = {"delta": delta, "se": se, "p": p}
-            cells.append("—" if delta == 0 and se == 0 else f"{fmt(delta)} ± {fmt(se)}{' *' if p < 0.05 else ''}")
+            overlap = within_each_others_ci95(r, alt.get(name))
+            row["causes"][label] = {"delta": delta, "se": se, "p": p, "means_within_each_others_ci95": overlap}
+            mark = " ≈" if args.overlap and overlap else ""
+            cells.append("—" if delta == 0 and se == 0 else f"{fmt(delta)} ± {fmt(se)}{' *' if p < 0.05 else ''}{mark}")
         inside = {True: "yes", False: "no"}.get(r.get("paper_in_ci95"), "–")
         paper = fmt(r["paper"]) if r.get("paper") is not None else "–"
         lines.append(f"| {r.get('what') or name} | {paper} | {fmt(r['mean'])} ± {fmt(r.get('std') or 0)} ({r['n']}) | {inside} | " + " | ".join(cells) + " |")

@@ -25,14 +25,15 @@ def ensemble(path, rows):
         n = len(values)
         mean = sum(values) / n
         std = math.sqrt(sum((v - mean) ** 2 for v in values) / (n - 1))
+        half = stats.t.ppf(0.975, n - 1) * std / math.sqrt(n)  # Student's t interval, as ensemble.json
         out.append({"name": name, "what": name, "values": values, "n": n, "mean": mean, "std": std, "paper": 2.25, "paper_in_ci95": False,
-                    "ci95": [mean, mean], "min": min(values), "max": max(values)})
+                    "ci95": [mean - half, mean + half], "min": min(values), "max": max(values)})
     json.dump({"seeds": [1, 2, 3], "rows": out}, open(os.path.join(path, "ensemble.json"), "w"))
 
 
 ref, alt = os.path.join(work, "ref"), os.path.join(work, "alt")
-ensemble(ref, {"k_ratio": [1.0, 2.0, 3.0], "porosity": [0.30, 0.31, 0.32]})
-ensemble(alt, {"k_ratio": [2.0, 3.0, 5.0, 6.0], "porosity": [0.30, 0.31, 0.32]})
+ensemble(ref, {"k_ratio": [1.0, 2.0, 3.0], "porosity": [0.30, 0.31, 0.32], "band": [10.0, 10.1, 10.2]})
+ensemble(alt, {"k_ratio": [2.0, 3.0, 5.0, 6.0], "porosity": [0.30, 0.31, 0.32], "band": [10.5, 10.6, 10.7]})
 att = os.path.join(ref, "attribution.json")
 res = subprocess.run([sys.executable, os.path.join(repo, "bench", "attribution.py"), ref, "--cause", f"grains=A={alt}", "--json", att],
                      capture_output=True, text=True)
@@ -52,6 +53,13 @@ else:
     same = rows["porosity"]["causes"]["grains=A"]
     if same["delta"] != 0 or same["se"] != 0:
         failures.append(f"porosity, the same values seed by seed: {same}, expected a change of exactly 0 ± 0")
+    # each mean in the other's 95% interval: k_ratio's 2 lies in [4 ± 3.18 · 1.83 / 2] = [1.09, 6.91]
+    # and 4 in [2 ± 4.30 · 1 / √3] = [-0.48, 4.48]: yes; band's 10.1 and 10.6 are 0.5 apart against
+    # half-widths of 4.30 · 0.1 / √3 = 0.25: no; porosity, the same values: yes
+    for name, want in (("k_ratio", True), ("band", False), ("porosity", True)):
+        got = rows[name]["causes"]["grains=A"]["means_within_each_others_ci95"]
+        if got is not want:
+            failures.append(f"{name}: means within each other's 95% interval {got}, by hand {want}")
     if "| — |" not in res.stdout:
         failures.append("the unreached row is not a dash in the Markdown table:\n" + res.stdout)
     rep = subprocess.run([sys.executable, os.path.join(repo, "report", "ensemble.py"), ref, "--quiet"], capture_output=True, text=True)
