@@ -216,14 +216,6 @@ std::string lane_isa_name(LaneIsa isa) {
   return "?";
 }
 
-int lane_width(LaneIsa isa) {
-  switch (runnable_lane_isa(isa)) {
-    case LaneIsa::avx512: return 8;
-    case LaneIsa::avx2: return 4;
-    default: return 2;
-  }
-}
-
 void cube_root_lanes(LaneIsa isa, const double* x, double* y, std::size_t n) {
   switch (runnable_lane_isa(isa)) {
 #ifdef SHEARPERM_X86_LEVELS

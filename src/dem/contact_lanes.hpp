@@ -30,8 +30,6 @@ LaneIsa best_lane_isa();
 LaneIsa runnable_lane_isa(LaneIsa isa);
 /// "sse2", "avx2", "avx512" (and "automatic").
 std::string lane_isa_name(LaneIsa isa);
-/// Contacts processed together at a level (2, 4, 8).
-int lane_width(LaneIsa isa);
 
 /// The touching pairs of a batch, compacted (structure of arrays): list index and branch i → j,
 /// the first `count` entries. Each thread keeps its own between steps (ForceLoop), sized to the

@@ -69,34 +69,35 @@ void ForceLoop::add_contacts(Particles& p, NeighbourList& list, const ThreadSpli
       PairSums sums;
       add_pair_contacts_lanes(s.lane_isa, batch, sums);
       friction_sum += sums.friction, viscous_sum += sums.viscous, elastic_sum += sums.elastic, virial_sum += sums.virial;
-    }
-    for (std::size_t k = first; k < last && s.contact_kernel == ContactKernel::scalar; ++k) {
-      const PairIndex pr = list.pairs[k];
-      ContactState& st = list.state[k];
-      ThorntonRandallState* tr = list.tr.empty() ? nullptr : &list.tr[k];
-      const auto i = static_cast<std::size_t>(pr.i), j = static_cast<std::size_t>(pr.j);
-      const Vec3 d = box.minimum_image_wrapped(p.position[j] - p.position[i]);
-      const double reach = p.radius[i] + p.radius[j];
-      if (d.squaredNorm() >= reach * reach) {  // most listed pairs are only near: no square root
-        if (st.touching) release(st, tr);
-        continue;
+    } else {
+      for (std::size_t k = first; k < last; ++k) {
+        const PairIndex pr = list.pairs[k];
+        ContactState& st = list.state[k];
+        ThorntonRandallState* tr = list.tr.empty() ? nullptr : &list.tr[k];
+        const auto i = static_cast<std::size_t>(pr.i), j = static_cast<std::size_t>(pr.j);
+        const Vec3 d = box.minimum_image_wrapped(p.position[j] - p.position[i]);
+        const double reach = p.radius[i] + p.radius[j];
+        if (d.squaredNorm() >= reach * reach) {  // most listed pairs are only near: no square root
+          if (st.touching) release(st, tr);
+          continue;
+        }
+        const ContactGeometry g = sphere_sphere(p.position[i], p.radius[i], p.position[i] + d, p.radius[j]);
+        ContactInputs in{g,
+                         relative_velocity(p.velocity[i], p.angular_velocity[i], g.arm_i, p.velocity[j], p.angular_velocity[j], g.arm_j),
+                         2 * reduced(p.radius[i], p.radius[j]),
+                         reduced_damping_mass ? reduced(p.mass[i], p.mass[j]) : std::min(p.mass[i], p.mass[j]),
+                         pair_of(pair_parameters(p, i, j)),
+                         ds_dt,
+                         s.tangential,
+                         s.damping};
+        const ContactForce cf = contact_force(in, st, tr);
+        st.touching = true;
+        if (s.record_contacts) record_touch(list.history[k], g.overlap, st.normal_force, time, record_dt);
+        fo[i] += cf.on_i, fo[j] -= cf.on_i;
+        to[i] += g.arm_i.cross(cf.on_i), to[j] -= g.arm_j.cross(cf.on_i);
+        friction_sum += cf.friction_work, viscous_sum += cf.viscous_work, elastic_sum += cf.elastic_energy;
+        virial_sum += affine_term(d, g.normal, cf.hertz_force, st.tangential_force);
       }
-      const ContactGeometry g = sphere_sphere(p.position[i], p.radius[i], p.position[i] + d, p.radius[j]);
-      ContactInputs in{g,
-                       relative_velocity(p.velocity[i], p.angular_velocity[i], g.arm_i, p.velocity[j], p.angular_velocity[j], g.arm_j),
-                       2 * reduced(p.radius[i], p.radius[j]),
-                       reduced_damping_mass ? reduced(p.mass[i], p.mass[j]) : std::min(p.mass[i], p.mass[j]),
-                       pair_of(pair_parameters(p, i, j)),
-                       ds_dt,
-                       s.tangential,
-                       s.damping};
-      const ContactForce cf = contact_force(in, st, tr);
-      st.touching = true;
-      if (s.record_contacts) record_touch(list.history[k], g.overlap, st.normal_force, time, record_dt);
-      fo[i] += cf.on_i, fo[j] -= cf.on_i;
-      to[i] += g.arm_i.cross(cf.on_i), to[j] -= g.arm_j.cross(cf.on_i);
-      friction_sum += cf.friction_work, viscous_sum += cf.viscous_work, elastic_sum += cf.elastic_energy;
-      virial_sum += affine_term(d, g.normal, cf.hertz_force, st.tangential_force);
     }
     // planes: each particle's own entries, no write conflicts
 #pragma omp for schedule(static)

@@ -37,7 +37,6 @@ struct RawLanes;
     typedef double Real __attribute__((vector_size(8 * w)));           \
     typedef std::int64_t Int __attribute__((vector_size(8 * w)));      \
   };
-SHEARPERM_RAW_LANES(1)
 SHEARPERM_RAW_LANES(2)
 SHEARPERM_RAW_LANES(4)
 SHEARPERM_RAW_LANES(8)
@@ -65,7 +64,6 @@ struct Lanes {
 template <int W>
 struct LaneMask {
   typename Lanes<W>::RawInt bits;
-  SHEARPERM_LANE_INLINE bool operator[](int lane) const { return bits[lane] != 0; }
 };
 
 template <class R>

@@ -18,6 +18,7 @@
 
 #include "dem/contact_lanes.hpp"
 #include "dem/simple_shear.hpp"
+#include "jittered_lattice.hpp"
 
 using namespace shearperm;
 using namespace shearperm::dem;
@@ -41,27 +42,11 @@ double ulps(double a, double b) {
 constexpr double kPitch = 1e-3;  // m
 constexpr int kNx = 12, kNy = 12, kNz = 8;
 
-/// A jittered simple cubic lattice whose face neighbours overlap slightly (test_thread_split.cpp's
-/// construction, smaller: the kernel's test needs contacts, not threads). Every third grain is of
-/// material 1, frictionless, so blocks of lanes mix frictional and frictionless contacts.
-Particles lattice(PeriodicBox& cell) {
-  std::mt19937_64 rng(5);
-  std::uniform_real_distribution<double> u(-1, 1);
-  Particles p;
-  for (int z = 0; z < kNz; ++z)
-    for (int y = 0; y < kNy; ++y)
-      for (int x = 0; x < kNx; ++x) {
-        const Vec3 at = kPitch * Vec3(x + 0.5 + 5e-4 * u(rng), y + 0.5 + 5e-4 * u(rng), z + 0.5 + 5e-4 * u(rng));
-        p.add(at, 0.5 * kPitch * (1.001 + 1e-3 * u(rng)), (x + y + z) % 3 == 0 ? 1 : 0, 2650);
-      }
-  cell.lo = Vec3::Zero(), cell.hi = kPitch * Vec3(kNx, kNy, kNz);
-  cell.periodic = {true, true, true};
-  return p;
-}
-
 SimpleShear make_shear(ContactKernel kernel, LaneIsa isa) {
   PeriodicBox cell;
-  const Particles grains = lattice(cell);
+  // test_thread_split.cpp's lattice, smaller (the kernel's test needs contacts, not threads); every
+  // third grain is of material 1, frictionless, so blocks of lanes mix frictional and frictionless contacts
+  const Particles grains = test_inputs::jittered_lattice(kNx, kNy, kNz, kPitch, 5, cell, [](int x, int y, int z) { return (x + y + z) % 3 == 0 ? 1 : 0; });
   Settings s;
   s.safety = 0.3;
   s.contact_kernel = kernel, s.lane_isa = isa;

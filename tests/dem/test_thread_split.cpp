@@ -8,12 +8,12 @@
 #include <algorithm>
 #include <cstdio>
 #include <cmath>
-#include <random>
 #include <sstream>
 
 #include <gtest/gtest.h>
 
 #include "dem/simple_shear.hpp"
+#include "jittered_lattice.hpp"
 
 using namespace shearperm;
 using namespace shearperm::dem;
@@ -23,31 +23,13 @@ namespace {
 constexpr double kPitch = 1e-3;  // m, lattice spacing
 constexpr int kNx = 14, kNy = 14, kNz = 12;
 
-/// A jittered simple cubic lattice of 2,352 grains whose face neighbours overlap by up to 0.2% of
-/// the pitch, periodic in x, y, z as a compacted assembly is (SimpleShear cuts the platens from it).
-Particles lattice(PeriodicBox& cell) {
-  std::mt19937_64 rng(11);
-  std::uniform_real_distribution<double> u(-1, 1);
-  Particles p;
-  for (int z = 0; z < kNz; ++z)
-    for (int y = 0; y < kNy; ++y)
-      for (int x = 0; x < kNx; ++x) {
-        const Vec3 at = kPitch * Vec3(x + 0.5 + 5e-4 * u(rng), y + 0.5 + 5e-4 * u(rng), z + 0.5 + 5e-4 * u(rng));
-        p.add(at, 0.5 * kPitch * (1.001 + 1e-3 * u(rng)), 0, 2650);
-      }
-  cell.lo = Vec3::Zero();
-  cell.hi = kPitch * Vec3(kNx, kNy, kNz);
-  cell.periodic = {true, true, true};
-  return p;
-}
-
 struct Sheared {
   std::vector<Vec3> force, torque;  // by original grain number
 };
 
 SimpleShear make_shear(ContactKernel kernel) {
   PeriodicBox cell;
-  const Particles grains = lattice(cell);
+  const Particles grains = test_inputs::jittered_lattice(kNx, kNy, kNz, kPitch, 11, cell, [](int, int, int) { return 0; });  // 2,352 grains
   Settings s;
   s.safety = 0.3;
   s.contact_kernel = kernel;
