@@ -1,7 +1,13 @@
 #include "dem/contact_lanes.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <cstddef>
 #include <cstdint>
+
+#if defined(__GNUC__) && defined(__x86_64__) && !defined(__clang__)
+#include <immintrin.h>
+#endif
 
 #include "dem/contact_records.hpp"
 #include "dem/lanes.hpp"
@@ -77,17 +83,92 @@ void gather_touching(const PairBatch& b, TouchingPairs& out) {
   out.count = n;
 }
 
-/// Pass 2 for W lanes: the touching pairs [start, start + count) of `t` (count ≤ W; the lanes past
-/// count repeat the last pair and are not written back).
-template <int W>
-SHEARPERM_LANE_INLINE void step_block(const PairBatch& b, const TouchingPairs& t, std::size_t start, int count, PairSums& sums) {
-  using R = Lanes<W>;
-  using V = LaneVec3<R>;
+#if defined(__GNUC__) && defined(__x86_64__) && !defined(__clang__)
+#define SHEARPERM_X86_LEVELS 1
+/// Pass 1 at AVX-512, eight listed pairs at a time: the same branch vectors, touching test and
+/// list as gather_touching (the same operations on the same numbers, so the same bits), by gathers
+/// and compressing stores. About a third of the kernel's time went to pass 1 pair by pair (the
+/// bench packing lists ~2.1 pairs per touching one).
+/// x[index[l]] in lane l (the masked form: the unmasked one reads an undefined register that GCC 12 warns about).
+__attribute__((target("arch=x86-64-v4"))) inline __m512d gather(__m256i index, const double* x) {
+  return _mm512_mask_i32gather_pd(_mm512_setzero_pd(), 0xff, index, x, 8);
+}
+
+__attribute__((target("arch=x86-64-v4"))) void gather_touching_x8(const PairBatch& b, TouchingPairs& out) {
   const Particles& p = *b.particles;
   NeighbourList& list = *b.list;
+  const std::size_t listed = b.last - b.first;
+  const std::size_t room = listed + kMaxLanes;
+  if (out.pair.size() < room) out.pair.resize(room), out.dx.resize(room), out.dy.resize(room), out.dz.resize(room);
+  const double* position = p.position.data()->data();  // Vec3: three packed doubles
+  const double* radius = p.radius.data();
+  __m512d length[3], half[3];
+  for (int a = 0; a < 3; ++a) {
+    // a non-periodic axis: a half-length no difference exceeds, so it is never wrapped
+    const double l = b.box->periodic[a] ? b.box->hi[a] - b.box->lo[a] : 0.0;
+    length[a] = _mm512_set1_pd(l), half[a] = _mm512_set1_pd(b.box->periodic[a] ? 0.5 * l : HUGE_VAL);
+  }
+  const __m512i lane = _mm512_set_epi64(7, 6, 5, 4, 3, 2, 1, 0);
+  // ContactState's `touching` flag, eight states apart (gathered as 32-bit words, its byte kept)
+  const __m256i state_offset = _mm256_mullo_epi32(_mm256_set_epi32(7, 6, 5, 4, 3, 2, 1, 0), _mm256_set1_epi32(sizeof(ContactState)));
+  static_assert(sizeof(ContactState) * 8 < (1u << 31), "state offsets fit 32 bits");
+  const auto touching_at = static_cast<int>(offsetof(ContactState, touching));
+  std::size_t n = 0, k = b.first;
+  for (; k + 8 <= b.last; k += 8) {
+    // eight (i, j) pairs: 16 int32, i in the even and j in the odd places
+    const __m512i ij = _mm512_loadu_si512(static_cast<const void*>(&list.pairs[k]));
+    const __m256i i = _mm512_maskz_cvtepi64_epi32(0xff, ij);
+    const __m256i j = _mm512_maskz_cvtepi64_epi32(0xff, _mm512_maskz_srli_epi64(0xff, ij, 32));
+    const __m256i i3 = _mm256_mullo_epi32(i, _mm256_set1_epi32(3)), j3 = _mm256_mullo_epi32(j, _mm256_set1_epi32(3));
+    __m512d d[3];
+    for (int a = 0; a < 3; ++a) {
+      const __m512d xj = gather(j3, position + a), xi = gather(i3, position + a);
+      const __m512d raw = _mm512_sub_pd(xj, xi);
+      // PeriodicBox::minimum_image_wrapped: raw − l above l/2, raw + l below −l/2
+      const __mmask8 above = _mm512_cmp_pd_mask(raw, half[a], _CMP_GT_OQ);
+      const __mmask8 below = _mm512_cmp_pd_mask(raw, _mm512_sub_pd(_mm512_setzero_pd(), half[a]), _CMP_LT_OQ);
+      d[a] = _mm512_mask_add_pd(_mm512_mask_sub_pd(raw, above, raw, length[a]), below & ~above, raw, length[a]);
+    }
+    const __m512d reach = _mm512_add_pd(gather(i, radius), gather(j, radius));
+    const __m512d squared = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(d[0], d[0]), _mm512_mul_pd(d[1], d[1])), _mm512_mul_pd(d[2], d[2]));
+    const __mmask8 touching = _mm512_cmp_pd_mask(squared, _mm512_mul_pd(reach, reach), _CMP_NGE_UQ);  // !(d² ≥ reach²)
+    // kept entries packed to the front, stored whole at n (the room past the count takes the rest)
+    const __m256i index = _mm512_maskz_cvtepi64_epi32(0xff, _mm512_add_epi64(lane, _mm512_set1_epi64(static_cast<long long>(k))));
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(&out.pair[n]), _mm256_maskz_compress_epi32(touching, index));
+    _mm512_storeu_pd(&out.dx[n], _mm512_maskz_compress_pd(touching, d[0]));
+    _mm512_storeu_pd(&out.dy[n], _mm512_maskz_compress_pd(touching, d[1]));
+    _mm512_storeu_pd(&out.dz[n], _mm512_maskz_compress_pd(touching, d[2]));
+    n += static_cast<std::size_t>(__builtin_popcount(touching));
+    // pairs that touched and no longer do (rare): released
+    const __m256i flags = _mm256_mmask_i32gather_epi32(_mm256_setzero_si256(), 0xff, state_offset,
+                                                       reinterpret_cast<const char*>(&list.state[k]) + touching_at, 1);
+    const __mmask8 touched = _mm256_test_epi32_mask(flags, _mm256_set1_epi32(0xff));
+    for (unsigned released = touched & ~touching & 0xffu; released != 0; released &= released - 1) {
+      const std::size_t r = k + static_cast<std::size_t>(__builtin_ctz(released));
+      release(list.state[r], list.tr.empty() ? nullptr : &list.tr[r]);
+    }
+  }
+  for (; k < b.last; ++k) {  // the last few, pair by pair
+    const auto i = static_cast<std::size_t>(list.pairs[k].i), j = static_cast<std::size_t>(list.pairs[k].j);
+    const Vec3 d = b.box->minimum_image_wrapped(p.position[j] - p.position[i]);
+    const double reach = p.radius[i] + p.radius[j];
+    const bool touching = !(d.squaredNorm() >= reach * reach);
+    out.pair[n] = static_cast<std::uint32_t>(k), out.dx[n] = d[0], out.dy[n] = d[1], out.dz[n] = d[2];
+    n += touching ? 1 : 0;
+    if (!touching & list.state[k].touching) release(list.state[k], list.tr.empty() ? nullptr : &list.tr[k]);
+  }
+  out.count = n;
+}
+#endif
+
+/// A block's inputs into its rows, pair by pair: the touching pairs [start, start + count) of `t`
+/// (count ≤ W; the lanes past count repeat the last pair).
+template <int W>
+SHEARPERM_LANE_INLINE void stage_inputs(const PairBatch& b, const TouchingPairs& t, std::size_t start, int count, Rows<W>& rows) {
+  const Particles& p = *b.particles;
+  const NeighbourList& list = *b.list;
   const bool with_tr = !list.tr.empty();
-  Rows<W> rows;
-  for (int l = 0; l < W; ++l) {  // stage the inputs pair by pair
+  for (int l = 0; l < W; ++l) {
     const std::size_t n = start + static_cast<std::size_t>(std::min(l, count - 1));
     const std::size_t k = t.pair[n];
     const auto i = static_cast<std::size_t>(list.pairs[k].i), j = static_cast<std::size_t>(list.pairs[k].j);
@@ -106,6 +187,18 @@ SHEARPERM_LANE_INLINE void step_block(const PairBatch& b, const TouchingPairs& t
       rows.put(kTurningLoad, l, m.turning_load), rows.put(kTurningUnload, l, m.turning_unload), rows.put(kPreviousNormal, l, m.previous_normal);
     }
   }
+}
+
+/// Pass 2 for W lanes: the touching pairs [start, start + count) of `t` (count ≤ W; the lanes past
+/// count repeat the last pair and are not written back).
+template <int W>
+SHEARPERM_LANE_INLINE void step_block(const PairBatch& b, const TouchingPairs& t, std::size_t start, int count, PairSums& sums) {
+  using R = Lanes<W>;
+  using V = LaneVec3<R>;
+  NeighbourList& list = *b.list;
+  const bool with_tr = !list.tr.empty();
+  Rows<W> rows;
+  stage_inputs<W>(b, t, start, count, rows);
   const V xi = rows.vec(kXi), d{load_lanes<W>(&t.dx[start]), load_lanes<W>(&t.dy[start]), load_lanes<W>(&t.dz[start])};
   const R ri = rows.lanes(kRi), rj = rows.lanes(kRj), mi = rows.lanes(kMi), mj = rows.lanes(kMj);
   ContactStateOf<R> st;
@@ -163,7 +256,12 @@ SHEARPERM_LANE_INLINE void step_block(const PairBatch& b, const TouchingPairs& t
 template <int W>
 SHEARPERM_LANE_INLINE void pair_contacts(const PairBatch& b, PairSums& sums) {
   TouchingPairs& touching = *b.touching;
+#ifdef SHEARPERM_X86_LEVELS
+  if constexpr (W == 8) gather_touching_x8(b, touching);
+  else gather_touching(b, touching);
+#else
   gather_touching(b, touching);
+#endif
   const std::size_t n = touching.count;
   for (std::size_t start = 0; start < n; start += W)
     step_block<W>(b, touching, start, static_cast<int>(std::min<std::size_t>(W, n - start)), sums);
@@ -180,8 +278,7 @@ SHEARPERM_LANE_INLINE void cube_roots(const double* x, double* y, std::size_t n)
 }
 
 // one kernel per level: everything the template calls is inlined into it and compiled for the level
-#if defined(__GNUC__) && defined(__x86_64__) && !defined(__clang__)
-#define SHEARPERM_X86_LEVELS 1
+#ifdef SHEARPERM_X86_LEVELS
 __attribute__((target("arch=x86-64-v4"), flatten)) void pair_contacts_avx512(const PairBatch& b, PairSums& s) { pair_contacts<8>(b, s); }
 __attribute__((target("arch=x86-64-v3"), flatten)) void pair_contacts_avx2(const PairBatch& b, PairSums& s) { pair_contacts<4>(b, s); }
 __attribute__((target("arch=x86-64-v4"), flatten)) void cube_roots_avx512(const double* x, double* y, std::size_t n) { cube_roots<8>(x, y, n); }

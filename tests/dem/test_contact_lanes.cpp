@@ -10,6 +10,8 @@
 #include <cfloat>
 #include <cmath>
 #include <cstdio>
+#include <iterator>
+#include <utility>
 #include <random>
 #include <sstream>
 #include <vector>
@@ -149,4 +151,46 @@ TEST(VectorKernel, ASavedRunResumesBitForBit) {
   std::ostringstream after_resume;
   resumed.save(after_resume);
   EXPECT_EQ(after_resume.str(), straight.str());
+}
+
+TEST(VectorKernel, EveryLevelTakesTheSameStepsAsContactsOpenAndClose) {
+  // many steps, so that contacts open (the first pass releases them: at AVX-512 by its own
+  // gathering code) and close: every level the same bits as SSE2 (the one-pair first pass)
+  const int max_threads = omp_get_max_threads();
+  omp_set_num_threads(1);
+  SimpleShear start = make_shear(ContactKernel::vector, LaneIsa::sse2);
+  for (int k = 0; k < 400; ++k) start.step();
+  std::ostringstream saved;
+  start.save(saved);
+  std::string reference;
+  for (LaneIsa isa : runnable_levels()) {
+    SimpleShear run = make_shear(ContactKernel::vector, isa);
+    std::istringstream in(saved.str());
+    run.load(in);
+    std::size_t opened = 0, closed = 0;
+    auto pairs_of = [&run] {
+      std::vector<std::pair<int, int>> out;
+      for (const World::Contact& c : run.world().contacts()) out.emplace_back(c.i, c.j);
+      std::sort(out.begin(), out.end());
+      return out;
+    };
+    std::vector<std::pair<int, int>> before = pairs_of();
+    for (int k = 0; k < 1500; ++k) {
+      run.step();
+      const std::vector<std::pair<int, int>> after = pairs_of();
+      std::vector<std::pair<int, int>> gone, added;
+      std::set_difference(before.begin(), before.end(), after.begin(), after.end(), std::back_inserter(gone));
+      std::set_difference(after.begin(), after.end(), before.begin(), before.end(), std::back_inserter(added));
+      opened += gone.size(), closed += added.size();
+      before = after;
+    }
+    EXPECT_GT(opened, 100u) << lane_isa_name(isa) << ": contacts that opened (the release path)";
+    EXPECT_GT(closed, 100u) << lane_isa_name(isa);
+    std::ostringstream state;
+    run.save(state);
+    if (reference.empty()) reference = state.str();
+    else EXPECT_EQ(state.str(), reference) << lane_isa_name(isa) << " against sse2 after 1500 steps";
+    std::printf("[ VectorKernel ] %s: %zu contacts opened, %zu closed in 1500 steps\n", lane_isa_name(isa).c_str(), opened, closed);
+  }
+  omp_set_num_threads(max_threads);
 }
