@@ -22,3 +22,9 @@ endif()
 # per-step cost of the shear phase at any size (bench/run_shear_bench.sh: default scene, paper projection)
 add_executable(bench_shear bench_shear.cpp)
 target_link_libraries(bench_shear PRIVATE shearperm_dem OpenMP::OpenMP_CXX)
+
+# the contact laws' operations counted and the machine's arithmetic peak (bench/run_flops_bench.sh);
+# without contraction, as the vector kernel is compiled (src/dem/CMakeLists.txt)
+add_executable(bench_flops bench_flops.cpp)
+target_link_libraries(bench_flops PRIVATE shearperm_dem)
+set_source_files_properties(bench_flops.cpp PROPERTIES COMPILE_OPTIONS "-Wno-psabi;-ffp-contract=off;-fno-math-errno")

@@ -32,14 +32,15 @@ void ForceLoop::clear(Particles& p) {
   threads_ = omp_get_max_threads();
   const auto threads = static_cast<std::size_t>(threads_);
   // per-thread force and torque buffers, summed in thread order: deterministic for a thread count
-  if (force_buffer_.size() != threads) {
+  if (force_buffer_.size() != threads) {  // none for thread 0 (it adds into the particles' arrays)
     force_buffer_.assign(threads, std::vector<Vec3>(n, Vec3::Zero()));
     torque_buffer_.assign(threads, std::vector<Vec3>(n, Vec3::Zero()));
+    force_buffer_[0].clear(), torque_buffer_[0].clear();
   }
-  if (threads_ == 1) {  // one thread accumulates straight into the particles' arrays
-    std::fill(p.force.begin(), p.force.end(), Vec3::Zero());
-    std::fill(p.torque.begin(), p.torque.end(), Vec3::Zero());
-  }  // the threads' buffers are zero: allocated so, and cleared by the sum that reads them (sum_threads)
+  // thread 0 accumulates straight into the particles' arrays, the others into their own buffers,
+  // which are zero: allocated so, and cleared by the sum that reads them (sum_threads)
+  std::fill(p.force.begin(), p.force.end(), Vec3::Zero());
+  std::fill(p.torque.begin(), p.torque.end(), Vec3::Zero());
   if (touching_.size() != threads) touching_.resize(threads);
   friction_.assign(threads, 0.0), viscous_.assign(threads, 0.0), elastic_.assign(threads, 0.0);
   virial_.assign(threads, Vec3::Zero());
@@ -48,15 +49,14 @@ void ForceLoop::clear(Particles& p) {
 void ForceLoop::add_contacts(Particles& p, NeighbourList& list, const ThreadSplit& split, const std::vector<Plane>& planes,
                              const shearperm::PeriodicBox& box, const Settings& s, double time, double dt, double ds_dt, bool parallel) {
   const std::size_t n = p.size();
-  const bool direct = threads_ == 1;
   const bool reduced_damping_mass = s.damping_mass == DampingMass::reduced;
   // record the contact time as one dt per step in contact (the first force evaluation only starts it)
   const double record_dt = ds_dt > 0 ? dt : 0.0;
 #pragma omp parallel if (parallel)
   {
     const auto tid = static_cast<std::size_t>(omp_get_thread_num());
-    std::vector<Vec3>& fo = direct ? p.force : force_buffer_[tid];
-    std::vector<Vec3>& to = direct ? p.torque : torque_buffer_[tid];
+    std::vector<Vec3>& fo = tid == 0 ? p.force : force_buffer_[tid];
+    std::vector<Vec3>& to = tid == 0 ? p.torque : torque_buffer_[tid];
     double friction_sum = 0, viscous_sum = 0, elastic_sum = 0;  // thread-local: no false sharing
     Vec3 virial_sum = Vec3::Zero();
     // each thread takes the pairs of a contiguous range of first particles (ThreadSplit): which pairs
@@ -135,18 +135,15 @@ void ForceLoop::add_contacts(Particles& p, NeighbourList& list, const ThreadSpli
 void ForceLoop::sum_threads(Particles& p, const Vec3& gravity, Energy& energy, bool parallel) {
   const std::size_t n = p.size();
   const int threads = threads_;
-  const bool direct = threads == 1;
   auto& f = force_buffer_;
   auto& t = torque_buffer_;
   double el = 0;
 #pragma omp parallel for schedule(static) if (parallel)
-  for (std::size_t i = 0; i < n; ++i) {  // per particle, threads' buffers in thread order
-    if (direct) {
-      p.force[i] += p.mass[i] * gravity;
-      continue;
-    }
-    Vec3 fs = p.mass[i] * gravity, ts = Vec3::Zero();
-    for (int th = 0; th < threads; ++th) {  // every buffer, also of threads the runtime may not start
+  for (std::size_t i = 0; i < n; ++i) {  // per particle, thread 0's sums, then the buffers in thread order
+    // m g + thread 0's part, then the other threads' parts: (F_0 + m g) + F_1 ... is bit for bit
+    // the order the sum had when thread 0 had a buffer too ((m g + F_0) + F_1: addition commutes)
+    Vec3 fs = p.force[i] + p.mass[i] * gravity, ts = p.torque[i];
+    for (int th = 1; th < threads; ++th) {  // every buffer, also of threads the runtime may not start
       Vec3& fb = f[static_cast<std::size_t>(th)][i];
       Vec3& tb = t[static_cast<std::size_t>(th)][i];
       fs += fb, ts += tb;

@@ -7,8 +7,8 @@
 // force buffers and the affine virial the deforming cell's work needs. Nothing here throws.
 //
 // Threads (thread_split.hpp): each takes the pairs of its ThreadSplit range into its own force
-// and torque buffers; the buffers and the per-thread energy sums are added in thread order, so
-// the same thread count gives the same bits.
+// and torque buffers (thread 0 into the particles' arrays); the buffers and the per-thread energy
+// sums are added in thread order, so the same thread count gives the same bits.
 #include <cstddef>
 #include <vector>
 
@@ -40,8 +40,8 @@ class ForceLoop {
   std::vector<ThorntonRandallState> plane_tr;
   std::vector<ContactHistory> plane_history;
 
-  /// Force clear: zero forces and torques (the per-thread buffers are zero already, cleared by the
-  /// sum that last read them) and zero per-thread energy sums, for omp_get_max_threads() threads.
+  /// Force clear: zero the particles' forces and torques, which thread 0 adds into (the other
+  /// threads' buffers are zero already, cleared by the sum that last read them) and zero per-thread energy sums, for omp_get_max_threads() threads.
   void clear(Particles& p);
   /// Adds every touching contact's force and torque at t_n (positions at t_n, velocities at
   /// t_n - dt/2) into the thread buffers, steps the contacts' states, records and per-thread sums.
@@ -69,7 +69,7 @@ class ForceLoop {
   std::vector<PairParameters> mixed_;                     // [material * materials + material]
   std::vector<std::vector<PairParameters>> plane_mixed_;  // [plane][material]
   int threads_ = 1;                                       // of the current evaluation (clear)
-  std::vector<std::vector<Vec3>> force_buffer_, torque_buffer_;  // per thread
+  std::vector<std::vector<Vec3>> force_buffer_, torque_buffer_;  // per thread, empty for thread 0 (it adds into the particles')
   std::vector<double> friction_, viscous_, elastic_;             // per thread, this evaluation
   std::vector<Vec3> virial_;                                     // per thread, this evaluation
   std::vector<TouchingPairs> touching_;                          // per thread, the vector kernel's scratch
