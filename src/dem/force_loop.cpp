@@ -37,10 +37,9 @@ void ForceLoop::clear(Particles& p) {
     torque_buffer_.assign(threads, std::vector<Vec3>(n, Vec3::Zero()));
     force_buffer_[0].clear(), torque_buffer_[0].clear();
   }
-  // thread 0 accumulates straight into the particles' arrays, the others into their own buffers,
-  // which are zero: allocated so, and cleared by the sum that reads them (sum_threads)
-  std::fill(p.force.begin(), p.force.end(), Vec3::Zero());
-  std::fill(p.torque.begin(), p.torque.end(), Vec3::Zero());
+  // thread 0 accumulates straight into the particles' arrays (zeroed at the start of
+  // add_contacts, over the threads), the others into their own buffers, which are zero: allocated
+  // so, and cleared by the sum that reads them (sum_threads)
   if (touching_.size() != threads) touching_.resize(threads);
   friction_.assign(threads, 0.0), viscous_.assign(threads, 0.0), elastic_.assign(threads, 0.0);
   virial_.assign(threads, Vec3::Zero());
@@ -54,6 +53,9 @@ void ForceLoop::add_contacts(Particles& p, NeighbourList& list, const ThreadSpli
   const double record_dt = ds_dt > 0 ? dt : 0.0;
 #pragma omp parallel if (parallel)
   {
+    // force clear of thread 0's arrays, a share per thread (the loop's barrier: no thread adds before all are zero)
+#pragma omp for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) p.force[i] = Vec3::Zero(), p.torque[i] = Vec3::Zero();
     const auto tid = static_cast<std::size_t>(omp_get_thread_num());
     std::vector<Vec3>& fo = tid == 0 ? p.force : force_buffer_[tid];
     std::vector<Vec3>& to = tid == 0 ? p.torque : torque_buffer_[tid];

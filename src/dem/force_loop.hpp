@@ -40,11 +40,13 @@ class ForceLoop {
   std::vector<ThorntonRandallState> plane_tr;
   std::vector<ContactHistory> plane_history;
 
-  /// Force clear: zero the particles' forces and torques, which thread 0 adds into (the other
-  /// threads' buffers are zero already, cleared by the sum that last read them) and zero per-thread energy sums, for omp_get_max_threads() threads.
+  /// Force clear: the per-thread buffers (zero already, cleared by the sum that last read them) and
+  /// zero per-thread energy sums, for omp_get_max_threads() threads. The particles' forces and
+  /// torques, which thread 0 adds into, are zeroed by add_contacts.
   void clear(Particles& p);
-  /// Adds every touching contact's force and torque at t_n (positions at t_n, velocities at
-  /// t_n - dt/2) into the thread buffers, steps the contacts' states, records and per-thread sums.
+  /// Zeroes the particles' forces and torques, then adds every touching contact's force and torque
+  /// at t_n (positions at t_n, velocities at t_n - dt/2) into them (thread 0) and the thread
+  /// buffers, steps the contacts' states, records and per-thread sums.
   /// `ds_dt`: the tangential displacement is the relative velocity × ds_dt (0 at the very first
   /// evaluation); `time`, `dt`: for the contact records. Over threads when `parallel`.
   void add_contacts(Particles& p, NeighbourList& list, const ThreadSplit& split, const std::vector<Plane>& planes,

@@ -3,6 +3,8 @@
 // steps' work lives in their own files (world.hpp names them).
 #include "dem/world.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -168,9 +170,8 @@ std::vector<World::Contact> World::contacts() const {
 void World::contacts(std::vector<Contact>& out) const {
   out.clear();
   const NeighbourList& list = neighbours_;
-  for (std::size_t k = 0; k < list.pairs.size(); ++k) {
+  const auto contact = [&](std::size_t k) {
     const ContactState& st = list.state[k];
-    if (!st.touching) continue;
     const auto i = static_cast<std::size_t>(list.pairs[k].i), j = static_cast<std::size_t>(list.pairs[k].j);
     Contact c;
     c.i = original_[i], c.j = original_[j];
@@ -180,8 +181,20 @@ void World::contacts(std::vector<Contact>& out) const {
     c.force_on_j = st.normal_force * n - st.tangential_force;
     c.normal_force = st.normal_force;
     c.sliding = st.sliding;
-    out.push_back(c);
+    return c;
+  };
+  // over threads, each a contiguous share of the list, joined in list order: the same list
+  const int threads = parallel() ? omp_get_max_threads() : 1;
+  std::vector<std::vector<Contact>> part(static_cast<std::size_t>(threads));
+  const std::size_t listed = list.pairs.size();
+#pragma omp parallel num_threads(threads) if (threads > 1)
+  {
+    const auto t = static_cast<std::size_t>(omp_get_thread_num()), parts = static_cast<std::size_t>(omp_get_num_threads());
+    std::vector<Contact>& mine = t == 0 ? out : part[t];
+    for (std::size_t k = listed * t / parts; k < listed * (t + 1) / parts; ++k)
+      if (list.state[k].touching) mine.push_back(contact(k));
   }
+  for (int t = 1; t < threads; ++t) out.insert(out.end(), part[static_cast<std::size_t>(t)].begin(), part[static_cast<std::size_t>(t)].end());
 }
 
 std::size_t World::touching() const {
