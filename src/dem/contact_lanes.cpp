@@ -189,6 +189,135 @@ SHEARPERM_LANE_INLINE void stage_inputs(const PairBatch& b, const TouchingPairs&
   }
 }
 
+/// A block's outputs from its rows, pair by pair in list order: states, records, forces and
+/// torques, the sums.
+template <int W>
+SHEARPERM_LANE_INLINE void write_back(const PairBatch& b, const TouchingPairs& t, std::size_t start, int count, const Rows<W>& rows,
+                                      PairSums& sums) {
+  NeighbourList& list = *b.list;
+  const bool with_tr = !list.tr.empty();
+  std::vector<Vec3>& fo = *b.force;
+  std::vector<Vec3>& to = *b.torque;
+  for (int l = 0; l < count; ++l) {
+    const std::size_t k = t.pair[start + static_cast<std::size_t>(l)];
+    const auto i = static_cast<std::size_t>(list.pairs[k].i), j = static_cast<std::size_t>(list.pairs[k].j);
+    ContactState& s = list.state[k];
+    s.tangential_force = rows.vec3(kTangential, l);
+    s.tangential_energy = rows.row[kTangentialEnergy][l], s.normal_force = rows.row[kNormalForce][l];
+    s.sliding = rows.row[kSliding][l] != 0.0, s.touching = true;
+    if (with_tr) {
+      ThorntonRandallState& m = list.tr[k];
+      m.branch = static_cast<TangentialBranch>(static_cast<int>(rows.row[kBranch][l]));
+      m.axis = rows.vec3(kAxis, l);
+      m.turning_load = rows.row[kTurningLoad][l], m.turning_unload = rows.row[kTurningUnload][l];
+      m.previous_normal = rows.row[kPreviousNormal][l];
+    }
+    if (b.record_contacts) record_touch(list.history[k], rows.row[kOverlap][l], s.normal_force, b.time, b.record_dt);
+    const Vec3 f = rows.vec3(kOnI, l);
+    fo[i] += f, fo[j] -= f;
+    to[i] += rows.vec3(kTorqueI, l), to[j] -= rows.vec3(kTorqueJ, l);
+    sums.friction += rows.row[kFrictionWork][l], sums.viscous += rows.row[kViscousWork][l], sums.elastic += rows.row[kElastic][l];
+    sums.virial += rows.vec3(kVirial, l);
+  }
+}
+
+#ifdef SHEARPERM_X86_LEVELS
+/// Rows r, r + 1, r + 2 of `rows`: the three components of the 3-vectors at `v[0..7]` (three packed
+/// doubles each), by eight masked loads and a transpose in registers.
+__attribute__((target("arch=x86-64-v4"))) inline void transpose_vec3(const double* const v[8], Rows<8>& rows, int r) {
+  __m512d pair[4];  // lanes 2q and 2q + 1: [x y z 0 | x y z 0]
+  for (int q = 0; q < 4; ++q) {
+    // the second vector into elements 4-6: a masked load reads (and may fault on) only its
+    // elements, so its base may lie four doubles before the vector (as an address, not a pointer)
+    const auto base = reinterpret_cast<const void*>(reinterpret_cast<std::uintptr_t>(v[2 * q + 1]) - 4 * sizeof(double));
+    pair[q] = _mm512_mask_loadu_pd(_mm512_maskz_loadu_pd(0x07, v[2 * q]), 0x70, base);
+  }
+  const __m512i xy = _mm512_set_epi64(13, 9, 5, 1, 12, 8, 4, 0), zz = _mm512_set_epi64(15, 11, 7, 3, 14, 10, 6, 2);
+  const __m512d xy_low = _mm512_permutex2var_pd(pair[0], xy, pair[1]), xy_high = _mm512_permutex2var_pd(pair[2], xy, pair[3]);  // [x0-3 y0-3], [x4-7 y4-7]
+  const __m512d z_low = _mm512_permutex2var_pd(pair[0], zz, pair[1]), z_high = _mm512_permutex2var_pd(pair[2], zz, pair[3]);
+  const __m512i low = _mm512_set_epi64(11, 10, 9, 8, 3, 2, 1, 0), high = _mm512_set_epi64(15, 14, 13, 12, 7, 6, 5, 4);
+  _mm512_store_pd(rows.row[r], _mm512_permutex2var_pd(xy_low, low, xy_high));
+  _mm512_store_pd(rows.row[r + 1], _mm512_permutex2var_pd(xy_low, high, xy_high));
+  _mm512_store_pd(rows.row[r + 2], _mm512_permutex2var_pd(z_low, low, z_high));
+}
+
+/// out[f][l] = in[l][f]: an 8 x 8 transpose of doubles in registers (24 shuffles).
+__attribute__((target("arch=x86-64-v4"))) inline void transpose8(const __m512d in[8], __m512d out[8]) {
+  __m512d b[8], c[8];
+  for (int q = 0; q < 4; ++q)  // b[2q]: elements 0, 2, 4, 6 of rows 2q and 2q + 1 interleaved; b[2q + 1]: 1, 3, 5, 7
+    b[2 * q] = _mm512_maskz_unpacklo_pd(0xff, in[2 * q], in[2 * q + 1]), b[2 * q + 1] = _mm512_maskz_unpackhi_pd(0xff, in[2 * q], in[2 * q + 1]);
+  const __m512i first = _mm512_set_epi64(13, 12, 5, 4, 9, 8, 1, 0), second = _mm512_set_epi64(15, 14, 7, 6, 11, 10, 3, 2);
+  for (int h = 0; h < 2; ++h)  // rows 4h .. 4h + 3: c[4h + 2 odd + s] holds elements 2s + odd (low half) and 2s + odd + 4 (high)
+    for (int odd = 0; odd < 2; ++odd) {
+      c[4 * h + 2 * odd] = _mm512_permutex2var_pd(b[4 * h + odd], first, b[4 * h + 2 + odd]);
+      c[4 * h + 2 * odd + 1] = _mm512_permutex2var_pd(b[4 * h + odd], second, b[4 * h + 2 + odd]);
+    }
+  const __m512i low = _mm512_set_epi64(11, 10, 9, 8, 3, 2, 1, 0), high = _mm512_set_epi64(15, 14, 13, 12, 7, 6, 5, 4);
+  for (int f = 0; f < 8; ++f) {
+    const int odd = f % 2, s = (f % 4) / 2;
+    out[f] = _mm512_permutex2var_pd(c[2 * odd + s], f < 4 ? low : high, c[4 + 2 * odd + s]);
+  }
+}
+
+/// Rows r .. r + fields - 1 of `rows`: the first `fields` (≤ 8) doubles at `v[0..7]`, by eight
+/// masked loads and a transpose.
+__attribute__((target("arch=x86-64-v4"))) inline void transpose_fields(const double* const v[8], int fields, Rows<8>& rows, int r) {
+  const auto mask = static_cast<__mmask8>((1u << fields) - 1);
+  __m512d in[8], out[8];
+  for (int l = 0; l < 8; ++l) in[l] = _mm512_maskz_loadu_pd(mask, v[l]);
+  transpose8(in, out);
+  for (int f = 0; f < fields; ++f) _mm512_store_pd(rows.row[r + f], out[f]);
+}
+
+/// stage_inputs at AVX-512: the grains' 3-vectors and the contact states' doubles transposed in
+/// registers; radii, masses, pair parameters, flags and branches pair by pair. The same numbers
+/// in the same rows.
+__attribute__((target("arch=x86-64-v4"))) void stage_inputs_x8(const PairBatch& b, const TouchingPairs& t, std::size_t start, int count,
+                                                               Rows<8>& rows) {
+  const Particles& p = *b.particles;
+  const NeighbourList& list = *b.list;
+  const bool with_tr = !list.tr.empty();
+  std::size_t pair[8], first[8], second[8];
+  for (int l = 0; l < 8; ++l) {
+    pair[l] = t.pair[start + static_cast<std::size_t>(std::min(l, count - 1))];
+    first[l] = static_cast<std::size_t>(list.pairs[pair[l]].i), second[l] = static_cast<std::size_t>(list.pairs[pair[l]].j);
+  }
+  const double* v[8];
+  const struct {
+    const std::vector<Vec3>& of;
+    const std::size_t* grain;
+    int row;
+  } vectors[] = {{p.position, first, kXi}, {p.velocity, first, kVi}, {p.angular_velocity, first, kWi}, {p.velocity, second, kVj},
+                 {p.angular_velocity, second, kWj}};
+  for (const auto& x : vectors) {
+    for (int l = 0; l < 8; ++l) v[l] = x.of[x.grain[l]].data();
+    transpose_vec3(v, rows, x.row);
+  }
+  // ContactState: tangential force (3), its energy, the normal force: five doubles from its start
+  static_assert(offsetof(ContactState, tangential_energy) == 3 * sizeof(double) && offsetof(ContactState, normal_force) == 4 * sizeof(double),
+                "ContactState's doubles in the rows' order");
+  static_assert(kTangentialEnergy == kTangential + 3 && kNormalForce == kTangential + 4, "rows in ContactState's order");
+  for (int l = 0; l < 8; ++l) v[l] = list.state[pair[l]].tangential_force.data();
+  transpose_fields(v, 5, rows, kTangential);
+  if (with_tr) {  // the axis (3), T*, T**, the last N: six doubles from the axis
+    static_assert(offsetof(ThorntonRandallState, turning_load) == offsetof(ThorntonRandallState, axis) + 3 * sizeof(double) &&
+                      offsetof(ThorntonRandallState, previous_normal) == offsetof(ThorntonRandallState, axis) + 5 * sizeof(double),
+                  "ThorntonRandallState's doubles in the rows' order");
+    static_assert(kTurningLoad == kAxis + 3 && kPreviousNormal == kAxis + 5, "rows in ThorntonRandallState's order");
+    for (int l = 0; l < 8; ++l) v[l] = list.tr[pair[l]].axis.data();
+    transpose_fields(v, 6, rows, kAxis);
+  }
+  for (int l = 0; l < 8; ++l) {
+    const std::size_t i = first[l], j = second[l];
+    rows.put(kRi, l, p.radius[i]), rows.put(kRj, l, p.radius[j]), rows.put(kMi, l, p.mass[i]), rows.put(kMj, l, p.mass[j]);
+    const PairParameters& pp = b.mixed[static_cast<std::size_t>(p.material[i]) * b.materials + static_cast<std::size_t>(p.material[j])];
+    rows.put(kEStar, l, pp.e_star), rows.put(kGStar, l, pp.g_star), rows.put(kFriction, l, pp.friction), rows.put(kDamping, l, pp.damping);
+    rows.put(kSliding, l, list.state[pair[l]].sliding ? 1.0 : 0.0);
+    if (with_tr) rows.put(kBranch, l, static_cast<double>(list.tr[pair[l]].branch));
+  }
+}
+#endif
+
 /// Pass 2 for W lanes: the touching pairs [start, start + count) of `t` (count ≤ W; the lanes past
 /// count repeat the last pair and are not written back).
 template <int W>
@@ -198,7 +327,12 @@ SHEARPERM_LANE_INLINE void step_block(const PairBatch& b, const TouchingPairs& t
   NeighbourList& list = *b.list;
   const bool with_tr = !list.tr.empty();
   Rows<W> rows;
+#ifdef SHEARPERM_X86_LEVELS
+  if constexpr (W == 8) stage_inputs_x8(b, t, start, count, rows);
+  else stage_inputs<W>(b, t, start, count, rows);
+#else
   stage_inputs<W>(b, t, start, count, rows);
+#endif
   const V xi = rows.vec(kXi), d{load_lanes<W>(&t.dx[start]), load_lanes<W>(&t.dy[start]), load_lanes<W>(&t.dz[start])};
   const R ri = rows.lanes(kRi), rj = rows.lanes(kRj), mi = rows.lanes(kMi), mj = rows.lanes(kMj);
   ContactStateOf<R> st;
@@ -228,29 +362,7 @@ SHEARPERM_LANE_INLINE void step_block(const PairBatch& b, const TouchingPairs& t
     rows.store(kBranch, tr.branch), rows.store(kAxis, tr.axis);
     rows.store(kTurningLoad, tr.turning_load), rows.store(kTurningUnload, tr.turning_unload), rows.store(kPreviousNormal, tr.previous_normal);
   }
-  std::vector<Vec3>& fo = *b.force;
-  std::vector<Vec3>& to = *b.torque;
-  for (int l = 0; l < count; ++l) {
-    const std::size_t k = t.pair[start + static_cast<std::size_t>(l)];
-    const auto i = static_cast<std::size_t>(list.pairs[k].i), j = static_cast<std::size_t>(list.pairs[k].j);
-    ContactState& s = list.state[k];
-    s.tangential_force = rows.vec3(kTangential, l);
-    s.tangential_energy = rows.row[kTangentialEnergy][l], s.normal_force = rows.row[kNormalForce][l];
-    s.sliding = rows.row[kSliding][l] != 0.0, s.touching = true;
-    if (with_tr) {
-      ThorntonRandallState& m = list.tr[k];
-      m.branch = static_cast<TangentialBranch>(static_cast<int>(rows.row[kBranch][l]));
-      m.axis = rows.vec3(kAxis, l);
-      m.turning_load = rows.row[kTurningLoad][l], m.turning_unload = rows.row[kTurningUnload][l];
-      m.previous_normal = rows.row[kPreviousNormal][l];
-    }
-    if (b.record_contacts) record_touch(list.history[k], rows.row[kOverlap][l], s.normal_force, b.time, b.record_dt);
-    const Vec3 f = rows.vec3(kOnI, l);
-    fo[i] += f, fo[j] -= f;
-    to[i] += rows.vec3(kTorqueI, l), to[j] -= rows.vec3(kTorqueJ, l);
-    sums.friction += rows.row[kFrictionWork][l], sums.viscous += rows.row[kViscousWork][l], sums.elastic += rows.row[kElastic][l];
-    sums.virial += rows.vec3(kVirial, l);
-  }
+  write_back<W>(b, t, start, count, rows, sums);
 }
 
 template <int W>
