@@ -10,7 +10,12 @@ touch a row (e.g. the voxel for the compaction's porosity) gives the same value 
 two ensembles share that stage; it is shown as a dash.
 
 Usage: /usr/bin/python3 bench/attribution.py REFERENCE_ENS --cause "gradation: log-normal=ENS"
-       [--cause "voxel: 0.05 mm=ENS" ...] [--json REFERENCE_ENS/attribution.json] [--overlap]
+       [--same-shears "voxel: 0.05 mm=ENS" ...] [--json REFERENCE_ENS/attribution.json] [--overlap]
+A cause run on the reference's own shears (bench/same_shears.sh: the same seeds' sheared grains,
+another campaign setting) is given as --same-shears "LABEL=ENS": its changes are paired over the
+seeds both hold (it may hold a subset of the reference's): the mean of the seeds' differences, its
+standard error sd(d)/sqrt(n) and the paired t test; a row it does not reach (the reference's values
+on those seeds) is a dash.
 REFERENCE_ENS and each ENS are ensemble directories holding ensemble.json. Prints the Markdown table
 of docs/validation.md ("Attribution of the misses"); each row also says whether the reference
 ensemble's 95% interval holds the paper's value. --json REFERENCE_ENS/attribution.json puts the table
@@ -32,13 +37,36 @@ from ensemble_table import load, num as fmt  # noqa: E402  one reader and one nu
 
 
 def rows_of(ens):
-    return {r["name"]: r for r in load(ens)["rows"]}
+    """The ensemble's rows by name, each with its values by seed ("by_seed")."""
+    e = load(ens)
+    seeds = e.get("seeds") or list(range(1, 1 + max((len(r["values"]) for r in e["rows"]), default=0)))
+    rows = {r["name"]: r for r in e["rows"]}
+    for r in rows.values():
+        r["by_seed"] = dict(zip(seeds, r["values"]))
+    return rows
 
 
-def change(ref, alt):
-    """(delta, standard error, Welch p) of alt's mean minus ref's; None where either lacks it."""
+def paired_values(ref, alt):
+    """[(ref, alt)] of the seeds both rows hold a value for."""
+    return [(ref["by_seed"][s], v) for s, v in alt["by_seed"].items() if v is not None and ref["by_seed"].get(s) is not None]
+
+
+def change(ref, alt, paired=False):
+    """(delta, standard error, p) of alt's mean minus ref's (Welch), or of the seeds' differences
+    when `paired`; None where either lacks it."""
     if ref is None or alt is None or ref.get("mean") is None or alt.get("mean") is None:
         return None
+    if paired:
+        d = [a - r for r, a in paired_values(ref, alt)]
+        if not d:
+            return None
+        if all(x == 0 for x in d):
+            return 0.0, 0.0, 1.0  # the same values seed by seed: the cause does not reach this row
+        n = len(d)
+        mean = sum(d) / n
+        sd = math.sqrt(sum((x - mean) ** 2 for x in d) / (n - 1)) if n > 1 else float("nan")
+        p = stats.ttest_1samp(d, 0.0).pvalue if n > 1 and sd > 0 else float("nan")
+        return mean, sd / math.sqrt(n), p
     delta = alt["mean"] - ref["mean"]
     na, nr = alt["n"], ref["n"]
     sa, sr = alt.get("std") or 0.0, ref.get("std") or 0.0
@@ -62,17 +90,20 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("reference")
     ap.add_argument("--cause", action="append", default=[], help='"LABEL=ENS": an ensemble that differs from the reference in that cause alone')
+    ap.add_argument("--same-shears", action="append", default=[],
+                    help='"LABEL=ENS": a cause run on the reference\'s own shears (bench/same_shears.sh), paired seed by seed')
     ap.add_argument("--json")
     ap.add_argument("--overlap", action="store_true", help="mark ≈ where each mean lies in the other's 95%% interval")
     args = ap.parse_args()
     ref = rows_of(args.reference)
-    causes = []
-    for c in args.cause:
+    causes, given = [], []
+    for c, paired in [(c, False) for c in args.cause] + [(c, True) for c in args.same_shears]:
         label, sep, ens = c.rpartition("=")
         if not sep or not label:
-            sys.exit(f"--cause {c!r}: expected LABEL=ENSEMBLE_DIR")
-        causes.append((label, rows_of(ens)))
-    header = "| quantity | paper | reference: mean ± sd (n) | paper in its 95% interval | " + " | ".join(label for label, _ in causes) + " |"
+            sys.exit(f"{'--same-shears' if paired else '--cause'} {c!r}: expected LABEL=ENSEMBLE_DIR")
+        causes.append((label, rows_of(ens), paired))
+        given.append(c)
+    header = "| quantity | paper | reference: mean ± sd (n) | paper in its 95% interval | " + " | ".join(label for label, _, _ in causes) + " |"
     lines = [header, "|" + "---|" * (4 + len(causes))]
     out = []
     for name, r in ref.items():
@@ -80,14 +111,14 @@ def main():
             continue
         cells, row = [], {"name": name, "what": r.get("what"), "paper": r.get("paper"), "mean": r["mean"], "std": r.get("std"), "n": r["n"],
                           "paper_in_ci95": r.get("paper_in_ci95"), "causes": {}}
-        for label, alt in causes:
-            ch = change(r, alt.get(name))
+        for label, alt, paired in causes:
+            ch = change(r, alt.get(name), paired)
             if ch is None:
                 cells.append("n/a")
                 continue
             delta, se, p = ch
             overlap = within_each_others_ci95(r, alt.get(name))
-            row["causes"][label] = {"delta": delta, "se": se, "p": p, "means_within_each_others_ci95": overlap}
+            row["causes"][label] = {"delta": delta, "se": se, "p": p, "paired": paired, "means_within_each_others_ci95": overlap}
             mark = " ≈" if args.overlap and overlap else ""
             cells.append("—" if delta == 0 and se == 0 else f"{fmt(delta)} ± {fmt(se)}{' *' if p < 0.05 else ''}{mark}")
         inside = {True: "yes", False: "no"}.get(r.get("paper_in_ci95"), "–")
@@ -96,8 +127,8 @@ def main():
         out.append(row)
     print("\n".join(lines))
     if args.json:
-        pathlib.Path(args.json).write_text(json.dumps({"reference": args.reference, "causes": [label for label, _ in causes],
-                                                       "ensembles": {label: c.rpartition("=")[2] for (label, _), c in zip(causes, args.cause)},
+        pathlib.Path(args.json).write_text(json.dumps({"reference": args.reference, "causes": [label for label, _, _ in causes],
+                                                       "ensembles": {label: c.rpartition("=")[2] for (label, _, _), c in zip(causes, given)},
                                                        "rows": out}, indent=1) + "\n")
 
 

@@ -1,7 +1,9 @@
 """bench/attribution.py, the attribution table's arithmetic, on stored ensembles: the change of a
 row's mean, its standard error sqrt(s_a²/n_a + s_r²/n_r) and Welch's p against values computed here
-by hand (and Welch's t from its textbook formula, Welch 1947); a row the cause does not reach (the
-same values seed by seed) is a dash; the table reaches the ensemble report (report/ensemble.py).
+by hand (and Welch's t from its textbook formula, Welch 1947); a cause on the reference's own
+shears (a subset of its seeds) paired seed by seed (mean difference, sd/sqrt(n), the paired t); a
+row the cause does not reach (the same values seed by seed) is a dash; the table reaches the
+ensemble report (report/ensemble.py).
 Run by ctest (no binary needed)."""
 import json
 import math
@@ -18,7 +20,7 @@ work = tempfile.mkdtemp(prefix="shearperm-attribution-")
 failures = []
 
 
-def ensemble(path, rows):
+def ensemble(path, rows, seeds=(1, 2, 3)):
     os.makedirs(path, exist_ok=True)
     out = []
     for name, values in rows.items():
@@ -28,7 +30,7 @@ def ensemble(path, rows):
         half = stats.t.ppf(0.975, n - 1) * std / math.sqrt(n)  # Student's t interval, as ensemble.json
         out.append({"name": name, "what": name, "values": values, "n": n, "mean": mean, "std": std, "paper": 2.25, "paper_in_ci95": False,
                     "ci95": [mean - half, mean + half], "min": min(values), "max": max(values)})
-    json.dump({"seeds": [1, 2, 3], "rows": out}, open(os.path.join(path, "ensemble.json"), "w"))
+    json.dump({"seeds": list(seeds), "rows": out}, open(os.path.join(path, "ensemble.json"), "w"))
 
 
 ref, alt = os.path.join(work, "ref"), os.path.join(work, "alt")
@@ -60,6 +62,8 @@ else:
         got = rows[name]["causes"]["grains=A"]["means_within_each_others_ci95"]
         if got is not want:
             failures.append(f"{name}: means within each other's 95% interval {got}, by hand {want}")
+    if k["paired"] or same["paired"]:
+        failures.append("grains=A (other shears) taken as paired")
     if "| — |" not in res.stdout:
         failures.append("the unreached row is not a dash in the Markdown table:\n" + res.stdout)
     rep = subprocess.run([sys.executable, os.path.join(repo, "report", "ensemble.py"), ref, "--quiet"], capture_output=True, text=True)
@@ -67,6 +71,28 @@ else:
     # the report's seed figures need seed_N/ directories; this ensemble has none, so only the tables are checked
     if rep.returncode != 0 or "Attribution" not in open(page).read() or "+2 ± " not in open(page).read():
         failures.append(f"ensemble report without the attribution table: {rep.returncode} {rep.stderr[-500:]}")
+# a cause on the reference's own shears (same_shears.sh) for seeds 1 and 3 only: the porosity (a
+# DEM row) is the reference's seed by seed, so its change is a dash and the others are paired:
+# k_ratio's differences 1.5 - 1 and 3.7 - 3 are 0.5 and 0.7: mean 0.6, sd 0.1414, se 0.1, t 6, 1 df
+same_dir = os.path.join(work, "same")
+ensemble(same_dir, {"k_ratio": [1.5, 3.7], "porosity": [0.30, 0.32], "band": [10.0, 10.2]}, seeds=(1, 3))
+res = subprocess.run([sys.executable, os.path.join(repo, "bench", "attribution.py"), ref, "--same-shears", f"voxel={same_dir}", "--json", att],
+                     capture_output=True, text=True)
+if res.returncode != 0:
+    failures.append(f"attribution.py, same shears: {res.stderr}")
+else:
+    rows = {r["name"]: r for r in json.load(open(att))["rows"]}
+    k = rows["k_ratio"]["causes"]["voxel"]
+    p = 2 * stats.t.sf(6.0, 1)
+    for what, got, want in (("delta", k["delta"], 0.6), ("se", k["se"], 0.1), ("p", k["p"], p)):
+        if abs(got - want) > 1e-9 * max(1, abs(want)):
+            failures.append(f"same shears, k_ratio {what}: {got}, by hand {want}")
+    if not k["paired"]:
+        failures.append("same shears: not taken as paired")
+    for name in ("porosity", "band"):
+        c = rows[name]["causes"]["voxel"]
+        if c["delta"] != 0 or c["se"] != 0:
+            failures.append(f"same shears, {name} the reference's values on seeds 1 and 3: {c}, expected exactly 0 ± 0")
 bad = subprocess.run([sys.executable, os.path.join(repo, "bench", "attribution.py"), os.path.join(work, "none")], capture_output=True, text=True)
 if bad.returncode == 0 or "ensemble.json" not in bad.stderr:
     failures.append(f"a missing ensemble: exit {bad.returncode}, {bad.stderr!r}")
