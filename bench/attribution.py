@@ -71,8 +71,9 @@ def change(ref, alt, paired=False):
     na, nr = alt["n"], ref["n"]
     sa, sr = alt.get("std") or 0.0, ref.get("std") or 0.0
     se = math.sqrt(sa * sa / na + sr * sr / nr) if na > 0 and nr > 0 else float("nan")
-    if alt["values"] == ref["values"]:
-        return 0.0, 0.0, 1.0  # the same values seed by seed: the cause does not reach this row
+    pairs = paired_values(ref, alt)
+    if alt["values"] == ref["values"] or (pairs and len(pairs) == len([v for v in alt["values"] if v is not None]) and all(a == r for r, a in pairs)):
+        return 0.0, 0.0, 1.0  # the same values seed by seed: the cause does not reach this row (e.g. the compaction, for a shear setting)
     a = [v for v in alt["values"] if v is not None]
     r = [v for v in ref["values"] if v is not None]
     p = stats.ttest_ind(a, r, equal_var=False).pvalue if len(a) > 1 and len(r) > 1 else float("nan")

@@ -93,6 +93,20 @@ else:
         c = rows[name]["causes"]["voxel"]
         if c["delta"] != 0 or c["se"] != 0:
             failures.append(f"same shears, {name} the reference's values on seeds 1 and 3: {c}, expected exactly 0 ± 0")
+# a new shear on the same packings (a servo setting) for seeds 1 and 2: the compaction's porosity is
+# the reference's on those seeds (a dash), k_ratio is Welch's: means 3 and 2, so +1
+servo_dir = os.path.join(work, "servo")
+ensemble(servo_dir, {"k_ratio": [2.0, 4.0], "porosity": [0.30, 0.31], "band": [10.3, 10.4]}, seeds=(1, 2))
+res = subprocess.run([sys.executable, os.path.join(repo, "bench", "attribution.py"), ref, "--cause", f"servo={servo_dir}", "--json", att],
+                     capture_output=True, text=True)
+rows = {r["name"]: r for r in json.load(open(att))["rows"]} if res.returncode == 0 else {}
+if res.returncode != 0:
+    failures.append(f"attribution.py, subset of seeds: {res.stderr}")
+else:
+    if rows["porosity"]["causes"]["servo"]["delta"] != 0 or rows["porosity"]["causes"]["servo"]["se"] != 0:
+        failures.append(f"subset of seeds, porosity the reference's on seeds 1 and 2: {rows['porosity']['causes']['servo']}, expected a dash")
+    if abs(rows["k_ratio"]["causes"]["servo"]["delta"] - 1.0) > 1e-12:
+        failures.append(f"subset of seeds, k_ratio: {rows['k_ratio']['causes']['servo']}, by hand +1")
 bad = subprocess.run([sys.executable, os.path.join(repo, "bench", "attribution.py"), os.path.join(work, "none")], capture_output=True, text=True)
 if bad.returncode == 0 or "ensemble.json" not in bad.stderr:
     failures.append(f"a missing ensemble: exit {bad.returncode}, {bad.stderr!r}")
