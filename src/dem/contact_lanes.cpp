@@ -60,26 +60,34 @@ enum Row : int {
 static_assert(kOutputsEnd <= kTangential, "the outputs must not overwrite the contact states' rows");
 static_assert(kInputRows <= kRowCount, "Rows holds every input row");
 
-/// Pass 1: release the listed pairs that do not touch, list the ones that do (in list order).
-void gather_touching(const PairBatch& b, TouchingPairs& out) {
+/// Pass 1's list sized for the batch: room for a whole block past the last pair (a block loads its
+/// branch vectors as W consecutive doubles; the lanes past its count read what lies there and are
+/// never written back).
+inline void make_room(const PairBatch& b, TouchingPairs& out) {
+  const std::size_t room = b.last - b.first + kMaxLanes;
+  if (out.pair.size() < room) out.pair.resize(room), out.dx.resize(room), out.dy.resize(room), out.dz.resize(room);
+}
+
+/// Pass 1 for listed pair k: its branch vector written at n, kept (n + 1 returned) when the two
+/// touch; released when they touched and no longer do.
+SHEARPERM_LANE_INLINE std::size_t test_pair(const PairBatch& b, std::size_t k, TouchingPairs& out, std::size_t n) {
   const Particles& p = *b.particles;
   NeighbourList& list = *b.list;
-  const std::size_t listed = b.last - b.first;
-  // room for a whole block past the last pair: a block loads its branch vectors as W consecutive
-  // doubles (the lanes past its count read what lies there and are never written back)
-  const std::size_t room = listed + kMaxLanes;
-  if (out.pair.size() < room) out.pair.resize(room), out.dx.resize(room), out.dy.resize(room), out.dz.resize(room);
+  const auto i = static_cast<std::size_t>(list.pairs[k].i), j = static_cast<std::size_t>(list.pairs[k].j);
+  const Vec3 d = b.box->minimum_image_wrapped(p.position[j] - p.position[i]);
+  const double reach = p.radius[i] + p.radius[j];
+  const bool touching = !(d.squaredNorm() >= reach * reach);
+  // written always, kept when touching: no branch on a test that goes either way pair by pair
+  out.pair[n] = static_cast<std::uint32_t>(k), out.dx[n] = d[0], out.dy[n] = d[1], out.dz[n] = d[2];
+  if (!touching & list.state[k].touching) release(list.state[k], list.tr.empty() ? nullptr : &list.tr[k]);  // rare
+  return n + (touching ? 1 : 0);
+}
+
+/// Pass 1: release the listed pairs that do not touch, list the ones that do (in list order).
+void gather_touching(const PairBatch& b, TouchingPairs& out) {
+  make_room(b, out);
   std::size_t n = 0;
-  for (std::size_t k = b.first; k < b.last; ++k) {
-    const auto i = static_cast<std::size_t>(list.pairs[k].i), j = static_cast<std::size_t>(list.pairs[k].j);
-    const Vec3 d = b.box->minimum_image_wrapped(p.position[j] - p.position[i]);
-    const double reach = p.radius[i] + p.radius[j];
-    const bool touching = !(d.squaredNorm() >= reach * reach);
-    // written always, kept when touching: no branch on a test that goes either way pair by pair
-    out.pair[n] = static_cast<std::uint32_t>(k), out.dx[n] = d[0], out.dy[n] = d[1], out.dz[n] = d[2];
-    n += touching ? 1 : 0;
-    if (!touching & list.state[k].touching) release(list.state[k], list.tr.empty() ? nullptr : &list.tr[k]);  // rare
-  }
+  for (std::size_t k = b.first; k < b.last; ++k) n = test_pair(b, k, out, n);
   out.count = n;
 }
 
@@ -97,9 +105,7 @@ __attribute__((target("arch=x86-64-v4"))) inline __m512d gather(__m256i index, c
 __attribute__((target("arch=x86-64-v4"))) void gather_touching_x8(const PairBatch& b, TouchingPairs& out) {
   const Particles& p = *b.particles;
   NeighbourList& list = *b.list;
-  const std::size_t listed = b.last - b.first;
-  const std::size_t room = listed + kMaxLanes;
-  if (out.pair.size() < room) out.pair.resize(room), out.dx.resize(room), out.dy.resize(room), out.dz.resize(room);
+  make_room(b, out);
   const double* position = p.position.data()->data();  // Vec3: three packed doubles
   const double* radius = p.radius.data();
   __m512d length[3], half[3];
@@ -148,15 +154,7 @@ __attribute__((target("arch=x86-64-v4"))) void gather_touching_x8(const PairBatc
       release(list.state[r], list.tr.empty() ? nullptr : &list.tr[r]);
     }
   }
-  for (; k < b.last; ++k) {  // the last few, pair by pair
-    const auto i = static_cast<std::size_t>(list.pairs[k].i), j = static_cast<std::size_t>(list.pairs[k].j);
-    const Vec3 d = b.box->minimum_image_wrapped(p.position[j] - p.position[i]);
-    const double reach = p.radius[i] + p.radius[j];
-    const bool touching = !(d.squaredNorm() >= reach * reach);
-    out.pair[n] = static_cast<std::uint32_t>(k), out.dx[n] = d[0], out.dy[n] = d[1], out.dz[n] = d[2];
-    n += touching ? 1 : 0;
-    if (!touching & list.state[k].touching) release(list.state[k], list.tr.empty() ? nullptr : &list.tr[k]);
-  }
+  for (; k < b.last; ++k) n = test_pair(b, k, out, n);  // the last few, pair by pair
   out.count = n;
 }
 #endif
