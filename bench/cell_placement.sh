@@ -7,7 +7,7 @@
 # ENS_offset_DX_DZ/. OFFSETS: "DX,DZ ..." in m (default "0,4e-3 10e-3,0 10e-3,4e-3": on the default
 # scene's 20 x 8 mm cross-section, z + 4 mm is the other half of the depth, x + 10 mm the other half
 # of the length); SEEDS: "1 2 3 4 5". Resumable. ~2.5 min per seed and offset on two cores at 0.1 mm.
-# Then: /usr/bin/python3 bench/attribution.py ENS --cause "cells at z+4 mm=ENS_offset_0_4e-3" ...
+# Then: /usr/bin/python3 bench/attribution.py ENS --same-shears "cells at z+4 mm=ENS_offset_0_4e-3" ...
 set -euo pipefail
 usage="usage: $0 BUILD ENS [OFFSETS] [SEEDS] [SCENE]"
 build=${1:?$usage} ens=${2:?$usage}

@@ -7,7 +7,7 @@
 # ensemble with the given --set options (campaign.* keys only). The calibrate studies and the
 # external cross-checks are left out (no headline number comes from them). Resumable: rerun the
 # same command. What a campaign setting alone changes, with its seed scatter, is then
-# /usr/bin/python3 bench/attribution.py ENS --cause "LABEL=OUT".
+# /usr/bin/python3 bench/attribution.py ENS --same-shears "LABEL=OUT" (paired seed by seed).
 # Examples: the voxel column of the attribution (~1 h per seed on two cores at 0.05 mm):
 #   bench/same_shears.sh build ENS ENS_voxel0.05 "1 2 3 4 5" -- --set campaign.voxel=0.05e-3
 set -euo pipefail
