@@ -15,7 +15,8 @@ A cause run on the reference's own shears (bench/same_shears.sh: the same seeds'
 another campaign setting) is given as --same-shears "LABEL=ENS": its changes are paired over the
 seeds both hold (it may hold a subset of the reference's): the mean of the seeds' differences, its
 standard error sd(d)/sqrt(n) and the paired t test; a row it does not reach (the reference's values
-on those seeds) is a dash.
+on those seeds) is a dash. The columns: the --cause ensembles, then the --same-shears ones, each in
+the order given.
 REFERENCE_ENS and each ENS are ensemble directories holding ensemble.json. Prints the Markdown table
 of docs/validation.md ("Attribution of the misses"); each row also says whether the reference
 ensemble's 95% interval holds the paper's value. --json REFERENCE_ENS/attribution.json puts the table
