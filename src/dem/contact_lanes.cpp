@@ -93,15 +93,15 @@ void gather_touching(const PairBatch& b, TouchingPairs& out) {
 
 #if defined(__GNUC__) && defined(__x86_64__) && !defined(__clang__)
 #define SHEARPERM_X86_LEVELS 1
-/// Pass 1 at AVX-512, eight listed pairs at a time: the same branch vectors, touching test and
-/// list as gather_touching (the same operations on the same numbers, so the same bits), by gathers
-/// and compressing stores. About a third of the kernel's time went to pass 1 pair by pair (the
-/// bench packing lists ~2.1 pairs per touching one).
 /// x[index[l]] in lane l (the masked form: the unmasked one reads an undefined register that GCC 12 warns about).
 __attribute__((target("arch=x86-64-v4"))) inline __m512d gather(__m256i index, const double* x) {
   return _mm512_mask_i32gather_pd(_mm512_setzero_pd(), 0xff, index, x, 8);
 }
 
+/// Pass 1 at AVX-512, eight listed pairs at a time: the same branch vectors, touching test and
+/// list as gather_touching (the same operations on the same numbers, so the same bits), by gathers
+/// and compressing stores. About a third of the kernel's time went to pass 1 pair by pair (the
+/// bench packing lists ~2.1 pairs per touching one).
 __attribute__((target("arch=x86-64-v4"))) void gather_touching_x8(const PairBatch& b, TouchingPairs& out) {
   const Particles& p = *b.particles;
   NeighbourList& list = *b.list;

@@ -33,9 +33,8 @@ void ForceLoop::clear(Particles& p) {
   const auto threads = static_cast<std::size_t>(threads_);
   // per-thread force and torque buffers, summed in thread order: deterministic for a thread count
   if (force_buffer_.size() != threads) {  // none for thread 0 (it adds into the particles' arrays)
-    force_buffer_.assign(threads, std::vector<Vec3>(n, Vec3::Zero()));
-    torque_buffer_.assign(threads, std::vector<Vec3>(n, Vec3::Zero()));
-    force_buffer_[0].clear(), torque_buffer_[0].clear();
+    force_buffer_.assign(threads, {}), torque_buffer_.assign(threads, {});
+    for (std::size_t th = 1; th < threads; ++th) force_buffer_[th].assign(n, Vec3::Zero()), torque_buffer_[th].assign(n, Vec3::Zero());
   }
   // thread 0 accumulates straight into the particles' arrays (zeroed at the start of
   // add_contacts, over the threads), the others into their own buffers, which are zero: allocated

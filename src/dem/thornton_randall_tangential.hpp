@@ -81,7 +81,7 @@ SHEARPERM_LANE_INLINE R thornton_randall_theta(BranchOf<R> b, R t, R t_star, R t
 /// template); the lane kernels flatten it into themselves anyway.
 template <class R>
 inline Vec3Of<R> thornton_randall_trial(const Vec3Of<R>& previous, const Vec3Of<R>& ds, R k_s, R friction, R normal,
-                                                       ThorntonRandallStateOf<R>& st) {
+                                        ThorntonRandallStateOf<R>& st) {
   using V = Vec3Of<R>;
   using M = MaskOf<R>;
   const auto code = [](TangentialBranch b) { return branch_value<R>(b); };

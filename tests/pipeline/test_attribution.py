@@ -33,16 +33,23 @@ def ensemble(path, rows, seeds=(1, 2, 3)):
     json.dump({"seeds": list(seeds), "rows": out}, open(os.path.join(path, "ensemble.json"), "w"))
 
 
+def attribution(what, *options):
+    """Runs attribution.py on the reference with `options`; its JSON rows by name and the run, or
+    (None, run) with a failure recorded."""
+    run = subprocess.run([sys.executable, os.path.join(repo, "bench", "attribution.py"), ref, *options, "--json", att],
+                         capture_output=True, text=True)
+    if run.returncode != 0:
+        failures.append(f"attribution.py, {what}: {run.stderr}")
+        return None, run
+    return {r["name"]: r for r in json.load(open(att))["rows"]}, run
+
+
 ref, alt = os.path.join(work, "ref"), os.path.join(work, "alt")
 ensemble(ref, {"k_ratio": [1.0, 2.0, 3.0], "porosity": [0.30, 0.31, 0.32], "band": [10.0, 10.1, 10.2]})
 ensemble(alt, {"k_ratio": [2.0, 3.0, 5.0, 6.0], "porosity": [0.30, 0.31, 0.32], "band": [10.5, 10.6, 10.7]})
 att = os.path.join(ref, "attribution.json")
-res = subprocess.run([sys.executable, os.path.join(repo, "bench", "attribution.py"), ref, "--cause", f"grains=A={alt}", "--json", att],
-                     capture_output=True, text=True)
-if res.returncode != 0:
-    failures.append(f"attribution.py: {res.stderr}")
-else:
-    rows = {r["name"]: r for r in json.load(open(att))["rows"]}
+rows, res = attribution("other shears", "--cause", f"grains=A={alt}")
+if rows is not None:
     k = rows["k_ratio"]["causes"]["grains=A"]
     # by hand: means 2 and 4, variances 1 and 10/3, n 3 and 4
     se = math.sqrt(1 / 3 + (10 / 3) / 4)
@@ -76,12 +83,8 @@ else:
 # k_ratio's differences 1.5 - 1 and 3.7 - 3 are 0.5 and 0.7: mean 0.6, sd 0.1414, se 0.1, t 6, 1 df
 same_dir = os.path.join(work, "same")
 ensemble(same_dir, {"k_ratio": [1.5, 3.7], "porosity": [0.30, 0.32], "band": [10.0, 10.2]}, seeds=(1, 3))
-res = subprocess.run([sys.executable, os.path.join(repo, "bench", "attribution.py"), ref, "--same-shears", f"voxel={same_dir}", "--json", att],
-                     capture_output=True, text=True)
-if res.returncode != 0:
-    failures.append(f"attribution.py, same shears: {res.stderr}")
-else:
-    rows = {r["name"]: r for r in json.load(open(att))["rows"]}
+rows, _ = attribution("same shears", "--same-shears", f"voxel={same_dir}")
+if rows is not None:
     k = rows["k_ratio"]["causes"]["voxel"]
     p = 2 * stats.t.sf(6.0, 1)
     for what, got, want in (("delta", k["delta"], 0.6), ("se", k["se"], 0.1), ("p", k["p"], p)):
@@ -97,12 +100,8 @@ else:
 # the reference's on those seeds (a dash), k_ratio is Welch's: means 3 and 2, so +1
 servo_dir = os.path.join(work, "servo")
 ensemble(servo_dir, {"k_ratio": [2.0, 4.0], "porosity": [0.30, 0.31], "band": [10.3, 10.4]}, seeds=(1, 2))
-res = subprocess.run([sys.executable, os.path.join(repo, "bench", "attribution.py"), ref, "--cause", f"servo={servo_dir}", "--json", att],
-                     capture_output=True, text=True)
-rows = {r["name"]: r for r in json.load(open(att))["rows"]} if res.returncode == 0 else {}
-if res.returncode != 0:
-    failures.append(f"attribution.py, subset of seeds: {res.stderr}")
-else:
+rows, _ = attribution("subset of seeds", "--cause", f"servo={servo_dir}")
+if rows is not None:
     if rows["porosity"]["causes"]["servo"]["delta"] != 0 or rows["porosity"]["causes"]["servo"]["se"] != 0:
         failures.append(f"subset of seeds, porosity the reference's on seeds 1 and 2: {rows['porosity']['causes']['servo']}, expected a dash")
     if abs(rows["k_ratio"]["causes"]["servo"]["delta"] - 1.0) > 1e-12:
