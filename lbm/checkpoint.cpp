@@ -71,4 +71,15 @@ std::optional<Checkpoint> read_checkpoint(const std::filesystem::path& path) {
   return c;
 }
 
+std::optional<long> checkpoint_step(const std::filesystem::path& path) {
+  std::ifstream is(path, std::ios::binary);
+  char magic[sizeof kMagic];
+  std::uint64_t fingerprint = 0;
+  std::int64_t step = 0;
+  if (!is || !is.read(magic, sizeof magic) || std::string(magic, sizeof magic) != std::string(kMagic, sizeof kMagic) ||
+      !get(is, fingerprint) || !get(is, step))
+    return std::nullopt;
+  return static_cast<long>(step);
+}
+
 }  // namespace shearperm::lbm

@@ -30,4 +30,8 @@ void write_checkpoint(const std::filesystem::path& path, const Checkpoint& c);
 /// for a truncated or foreign file.
 std::optional<Checkpoint> read_checkpoint(const std::filesystem::path& path);
 
+/// The step a checkpoint was written at, from its header alone; std::nullopt when the file does
+/// not exist or is not a whole header.
+std::optional<long> checkpoint_step(const std::filesystem::path& path);
+
 }  // namespace shearperm::lbm

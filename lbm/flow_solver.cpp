@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -135,8 +136,11 @@ struct GhostReferences {
   static constexpr std::size_t kStride = 4 + kQ;  // ρ, u0, u1, u2, f_0 … f_18
   std::vector<std::int32_t> nodes;           // ascending
   std::vector<std::int32_t> of_link;         // open link -> index in `nodes`
-  std::vector<std::size_t> first_of_block;   // block -> first index in `nodes` at or after the block's first node
   std::vector<double> state;                 // kStride values per reference node
+  /// The first index in `nodes` at or after `node`.
+  std::size_t first_at_or_after(std::size_t node) const {
+    return static_cast<std::size_t>(std::lower_bound(nodes.begin(), nodes.end(), static_cast<std::int64_t>(node)) - nodes.begin());
+  }
 };
 
 GhostReferences ghost_references(const FluidDomain& d) {
@@ -146,10 +150,6 @@ GhostReferences ghost_references(const FluidDomain& d) {
   r.nodes.erase(std::unique(r.nodes.begin(), r.nodes.end()), r.nodes.end());
   for (const OpenLink& l : d.open_links)
     r.of_link.push_back(static_cast<std::int32_t>(std::lower_bound(r.nodes.begin(), r.nodes.end(), l.reference) - r.nodes.begin()));
-  const std::size_t blocks = (d.nodes() + kBlock - 1) / kBlock;
-  for (std::size_t blk = 0; blk <= blocks; ++blk)
-    r.first_of_block.push_back(static_cast<std::size_t>(
-        std::lower_bound(r.nodes.begin(), r.nodes.end(), static_cast<std::int64_t>(blk * kBlock)) - r.nodes.begin()));
   r.state.resize(GhostReferences::kStride * r.nodes.size());
   return r;
 }
@@ -205,9 +205,8 @@ void initialize(const FluidDomain& d, const FlowSettings& s, HugeBuffer<T>& h) {
   for (std::size_t n = 0; n < N; ++n) {
     double rho = 1.0;
     if (d.open_axis >= 0) {
-      const std::int64_t v = d.voxel_of_node[n];
-      const std::int64_t x[3] = {v % d.n[0], (v / d.n[0]) % d.n[1], v / (d.n[0] * d.n[1])};
-      const double t = static_cast<double>(x[d.open_axis] + 1) / static_cast<double>(d.n[d.open_axis] + 1);
+      const std::array<std::int64_t, 3> x = d.global_position(n);
+      const double t = static_cast<double>(x[d.open_axis] + 1) / static_cast<double>(d.whole[d.open_axis] + 1);
       rho = s.rho_inlet + (s.rho_outlet - s.rho_inlet) * t;
     }
     for (int q = 0; q < kQ; ++q) h[q * N + n] = static_cast<T>(kW[q] * (rho - 1.0));
@@ -274,9 +273,30 @@ struct Extrapolation {
 
 /// Restores `a`, the convergence state and the extrapolation's history from the checkpoint at
 /// s.checkpoint_path, if any. Returns the step it was written at (0 when there is none).
+/// A decomposed run's ranks each keep their last two checkpoints (the newest at the path, the one
+/// before at path + ".prev"), since a kill can fall between two ranks' writes. Returns the file of
+/// the newest step every rank holds, or "" when there is none.
+std::string agreed_checkpoint(const FlowSettings& s, Communicator& comm) {
+  const std::string files[2] = {s.checkpoint_path, s.checkpoint_path + ".prev"};
+  std::vector<std::int64_t> steps;
+  for (const std::string& f : files) steps.push_back(checkpoint_step(f).value_or(-1));
+  std::vector<std::int64_t> all = comm.gather_at_root(steps);
+  std::vector<std::int64_t> agreed{-1};
+  for (std::size_t i = 0; i < all.size(); ++i) {  // rank 0 only: a step that every rank's pair holds
+    bool everywhere = all[i] > agreed[0];
+    for (std::size_t r = 0; r < all.size() && everywhere; r += 2) everywhere = all[r] == all[i] || all[r + 1] == all[i];
+    if (everywhere) agreed[0] = all[i];
+  }
+  comm.broadcast(agreed);
+  if (agreed[0] < 0) return "";
+  return steps[0] == agreed[0] ? files[0] : files[1];
+}
+
 template <class T>
-long resume_from(const FlowSettings& s, std::uint64_t fingerprint, HugeBuffer<T>& a, double& previous, Extrapolation& x) {
-  const std::optional<Checkpoint> c = read_checkpoint(s.checkpoint_path);
+long resume_from(const FlowSettings& s, Communicator& comm, std::uint64_t fingerprint, HugeBuffer<T>& a, double& previous, Extrapolation& x) {
+  const std::string file = comm.distributed() ? agreed_checkpoint(s, comm) : s.checkpoint_path;
+  if (file.empty()) return 0;
+  const std::optional<Checkpoint> c = read_checkpoint(file);
   if (!c) return 0;
   if (c->fingerprint != fingerprint || c->element_size != sizeof(T) || c->populations.size() != a.size() * sizeof(T))
     throw InputError(s.checkpoint_path, 0, "the checkpoint was written for another image, axis or solver settings",
@@ -292,7 +312,10 @@ long resume_from(const FlowSettings& s, std::uint64_t fingerprint, HugeBuffer<T>
 }
 
 template <class T>
-void save_checkpoint(const FlowSettings& s, std::uint64_t fingerprint, long step, double previous, const HugeBuffer<T>& a, const Extrapolation& x) {
+void save_checkpoint(const FlowSettings& s, const Communicator& comm, std::uint64_t fingerprint, long step, double previous, const HugeBuffer<T>& a,
+                     const Extrapolation& x) {
+  if (comm.distributed() && std::filesystem::exists(s.checkpoint_path))
+    std::filesystem::rename(s.checkpoint_path, s.checkpoint_path + ".prev");
   Checkpoint c;
   c.fingerprint = fingerprint, c.step = step, c.previous = previous, c.element_size = sizeof(T);
   c.populations.resize(a.size() * sizeof(T));
@@ -331,14 +354,14 @@ inline void prefetch_block(const HugeBuffer<std::uint32_t>& table, const HugeBuf
 /// hardware prefetchers cannot follow).
 template <class T>
 void update_in_place(const FluidDomain& d, const FlowSettings& s, const HugeBuffer<std::uint32_t>& table, long step, bool record,
-                     HugeBuffer<T>& h, GhostReferences& refs, FlowField& out) {
-  const std::size_t N = d.nodes(), blocks = (N + kBlock - 1) / kBlock;
+                     std::size_t first, std::size_t end, HugeBuffer<T>& h, GhostReferences& refs, FlowField& out) {
+  const std::size_t N = d.nodes(), blocks = (end - first + kBlock - 1) / kBlock;
   const bool odd = step % 2 != 0;
 #pragma omp parallel for schedule(static)
   for (std::size_t blk = 0; blk < blocks; ++blk) {
-    const std::size_t n0 = blk * kBlock, count = std::min(kBlock, N - n0);
+    const std::size_t n0 = first + blk * kBlock, count = std::min(kBlock, end - n0);
     double buf[kQ][kBlock];
-    if (blk + 1 < blocks) prefetch_block(table, h, N, n0 + kBlock, std::min(kBlock, N - n0 - kBlock), odd);
+    if (blk + 1 < blocks) prefetch_block(table, h, N, n0 + kBlock, std::min(kBlock, end - n0 - kBlock), odd);
     for (int q = 0; q < kQ; ++q) {
       const double w = kW[q];
       if (odd) {
@@ -353,7 +376,7 @@ void update_in_place(const FluidDomain& d, const FlowSettings& s, const HugeBuff
       collide_block(buf, count, s.relaxation, s.force, &out.rho[n0], &out.ux[n0], &out.uy[n0], &out.uz[n0]);
     else
       collide_block(buf, count, s.relaxation, s.force, nullptr, nullptr, nullptr, nullptr);
-    for (std::size_t r = refs.first_of_block[blk]; r < refs.first_of_block[blk + 1]; ++r) {
+    for (std::size_t r = refs.first_at_or_after(n0), r_end = refs.first_at_or_after(n0 + count); r < r_end; ++r) {
       const std::size_t i = static_cast<std::size_t>(refs.nodes[r]) - n0;
       record_reference_state(&refs.state[GhostReferences::kStride * r], [&](int q) { return static_cast<double>(static_cast<T>(buf[q][i] - kW[q])); });
     }
@@ -370,6 +393,66 @@ void update_in_place(const FluidDomain& d, const FlowSettings& s, const HugeBuff
   }
 }
 
+/// The halo exchange of a decomposed domain (FluidDomain::peers): before an odd step, the
+/// populations our nodes streamed out after the even one go to the peers' halo copies; before an
+/// even step, what the peers' nodes wrote into their copies of ours comes back. start() packs and
+/// posts (the interior update runs meanwhile), finish() waits and unpacks.
+template <class T>
+class HaloExchange {
+ public:
+  HaloExchange(const FluidDomain& d, Communicator* comm) : d_(d), comm_(comm), out_(d.peers.size()), in_(d.peers.size()) {}
+  bool active() const { return comm_ != nullptr && !d_.peers.empty(); }
+  void start(long step, const HugeBuffer<T>& h) {
+    const bool odd = step % 2 != 0;
+    transfers_.clear();
+    for (std::size_t p = 0; p < d_.peers.size(); ++p) {
+      const HaloPeer& peer = d_.peers[p];
+      const std::vector<std::uint32_t>& from = odd ? peer.owned_slots : peer.halo_slots;
+      out_[p].resize(from.size());
+      for (std::size_t i = 0; i < from.size(); ++i) out_[p][i] = h[from[i]];
+      in_[p].resize(odd ? peer.halo_slots.size() : peer.owned_slots.size());
+      transfers_.push_back(Transfer{peer.rank, 0, out_[p].data(), out_[p].size() * sizeof(T), in_[p].data(), in_[p].size() * sizeof(T)});
+    }
+    comm_->start(transfers_);
+  }
+  void finish(long step, HugeBuffer<T>& h) {
+    comm_->wait();
+    const bool odd = step % 2 != 0;
+    for (std::size_t p = 0; p < d_.peers.size(); ++p) {
+      const std::vector<std::uint32_t>& to = odd ? d_.peers[p].halo_slots : d_.peers[p].owned_slots;
+      for (std::size_t i = 0; i < to.size(); ++i) h[to[i]] = in_[p][i];
+    }
+  }
+  /// Both at once, where nothing can overlap.
+  void exchange(long step, HugeBuffer<T>& h) {
+    if (!active()) return;
+    start(step, h);
+    finish(step, h);
+  }
+
+ private:
+  const FluidDomain& d_;
+  Communicator* comm_;
+  std::vector<std::vector<T>> out_, in_;
+  std::vector<Transfer> transfers_;
+};
+
+/// One step: the ghosts of the open faces, then the nodes that read no halo while the halo
+/// travels, then the others.
+template <class T>
+void step_once(const FluidDomain& d, const FlowSettings& s, const HugeBuffer<std::uint32_t>& table, long step, bool record,
+               HugeBuffer<T>& h, GhostReferences& refs, HaloExchange<T>& halo, FlowField& out) {
+  if (!d.open_links.empty()) fill_ghosts(d, s, step - 1, refs, h);
+  if (!halo.active()) {
+    update_in_place(d, s, table, step, record, 0, d.updated, h, refs, out);
+    return;
+  }
+  halo.start(step, h);
+  update_in_place(d, s, table, step, record, 0, d.interior, h, refs, out);
+  halo.finish(step, h);
+  update_in_place(d, s, table, step, record, d.interior, d.updated, h, refs, out);
+}
+
 /// At a check after `steps` steps: jumps the lattice along the slowest mode when the mean velocity
 /// `now` has converged geometrically over the last checks and the jump is worth more than one check
 /// (then the history starts afresh and the next check does not test convergence), and keeps each
@@ -377,11 +460,11 @@ void update_in_place(const FluidDomain& d, const FlowSettings& s, const HugeBuff
 /// population's equilibrium since the last check. Returns whether it jumped.
 template <class T>
 bool jump_along_slowest_mode(Extrapolation& x, double now, double relative_change, double tolerance, const HugeBuffer<std::uint32_t>& table,
-                             long steps, const FlowField& out, HugeBuffer<T>& h) {
+                             long steps, std::size_t updated, const FlowField& out, HugeBuffer<T>& h) {
   const std::size_t N = out.rho.size();
   const double factor = x.tail.observe(now);
   const bool jump = factor > 0 && relative_change * factor / (1 + factor) > tolerance;
-  const auto n = static_cast<std::int64_t>(N);
+  const auto n = static_cast<std::int64_t>(updated);
   if (jump) {
     x.tail.reset();
     x.skip_test = true;
@@ -420,26 +503,31 @@ FlowField solve_flow_stored_as(const FluidDomain& d, const FlowSettings& s) {
   out.rho.assign(N, 1.0), out.ux.assign(N, 0.0), out.uy.assign(N, 0.0), out.uz.assign(N, 0.0);
   double previous = 0;
   const bool open = !d.open_links.empty();
+  SerialCommunicator serial;
+  Communicator& comm = s.comm ? *s.comm : serial;
+  HaloExchange<T> halo(d, s.comm);
   GhostReferences refs = ghost_references(d);
   const bool checkpoints = !s.checkpoint_path.empty();
   const std::uint64_t fingerprint = checkpoints ? run_fingerprint<T>(d, s, table) : 0;
   Extrapolation extrapolation;
   if (s.extrapolate) extrapolation.last.resize(4 * N);
-  if (checkpoints && s.resume) out.resumed_from = resume_from(s, fingerprint, h, previous, extrapolation);
+  if (checkpoints && s.resume) out.resumed_from = resume_from(s, comm, fingerprint, h, previous, extrapolation);
   reference_states_from_lattice(table, N, out.resumed_from, h, refs);
   auto last_save = std::chrono::steady_clock::now();
   for (out.steps = out.resumed_from + 1; out.steps <= s.max_steps; ++out.steps, ++out.steps_run) {
     const bool record = out.steps % s.check_every == 0;
-    if (open) fill_ghosts(d, s, out.steps - 1, refs, h);
-    update_in_place(d, s, table, out.steps, record, h, refs, out);
+    step_once(d, s, table, out.steps, record, h, refs, halo, out);
     if (!record) continue;
-    double sum[3] = {0, 0, 0}, vmax = 0, rho_min = 1e300, rho_max = -1e300;
-    for (std::size_t n = 0; n < N; ++n) {
+    double sum[3] = {0, 0, 0}, extremes[3] = {0, -1e300, -1e300};  // max speed, max ρ, -min ρ
+    for (std::size_t n = 0; n < d.updated; ++n) {
       sum[0] += out.ux[n], sum[1] += out.uy[n], sum[2] += out.uz[n];
-      vmax = std::max(vmax, std::sqrt(out.ux[n] * out.ux[n] + out.uy[n] * out.uy[n] + out.uz[n] * out.uz[n]));
-      rho_min = std::min(rho_min, out.rho[n]), rho_max = std::max(rho_max, out.rho[n]);
+      extremes[0] = std::max(extremes[0], std::sqrt(out.ux[n] * out.ux[n] + out.uy[n] * out.uy[n] + out.uz[n] * out.uz[n]));
+      extremes[1] = std::max(extremes[1], out.rho[n]), extremes[2] = std::max(extremes[2], -out.rho[n]);
     }
-    check_stability(vmax, rho_min, rho_max, out.steps);
+    comm.sum(sum);
+    comm.max(extremes);
+    const double vmax = extremes[0];
+    check_stability(vmax, -extremes[2], extremes[1], out.steps);
     for (int c = 0; c < 3; ++c) out.superficial[c] = sum[c] / static_cast<double>(d.voxels());
     out.max_speed = vmax;
     const double now = out.superficial[s.axis];
@@ -452,26 +540,30 @@ FlowField solve_flow_stored_as(const FluidDomain& d, const FlowSettings& s) {
       break;
     }
     extrapolation.skip_test = false;
-    if (s.extrapolate && jump_along_slowest_mode(extrapolation, now, out.relative_change, s.tolerance, table, out.steps, out, h)) {
+    if (s.extrapolate && jump_along_slowest_mode(extrapolation, now, out.relative_change, s.tolerance, table, out.steps, d.updated, out, h)) {
       reference_states_from_lattice(table, N, out.steps, h, refs);
       ++out.extrapolations;
     }
     const auto now_t = std::chrono::steady_clock::now();
-    if (checkpoints && std::chrono::duration<double>(now_t - last_save).count() >= s.checkpoint_interval_s) {
-      save_checkpoint(s, fingerprint, out.steps, previous, h, extrapolation);
+    double due = std::chrono::duration<double>(now_t - last_save).count() >= s.checkpoint_interval_s ? 1 : 0;
+    comm.max(std::span<double>(&due, 1));  // every rank saves at the same step
+    if (checkpoints && due > 0) {
+      save_checkpoint(s, comm, fingerprint, out.steps, previous, h, extrapolation);
       last_save = now_t;
     }
   }
   out.steps = std::min(out.steps, s.max_steps);
   // dissipation from the populations the next step would collide (fixed node order: deterministic)
   if (open) fill_ghosts(d, s, out.steps, refs, h);
-  out.node_dissipation.resize(N);
-  for (std::size_t n = 0; n < N; ++n) {
+  halo.exchange(out.steps + 1, h);
+  out.node_dissipation.resize(d.updated);
+  for (std::size_t n = 0; n < d.updated; ++n) {
     double f[kQ];
     for (int q = 0; q < kQ; ++q) f[q] = static_cast<double>(h[pre_collision_slot(table, N, out.steps, q, n)]) + kW[q];
     out.node_dissipation[n] = local_dissipation(f, s.relaxation, s.force);
     out.dissipation += out.node_dissipation[n];
   }
+  comm.sum(std::span<double>(&out.dissipation, 1));
   return out;
 }
 
@@ -483,7 +575,7 @@ FlowField solve_flow(const FluidDomain& d, const FlowSettings& s) {
 
 double driving_gradient(const FlowSettings& s, const FluidDomain& d) {
   double g = s.force[s.axis];
-  if (d.open_axis == s.axis) g += kCs2 * (s.rho_inlet - s.rho_outlet) / static_cast<double>(d.n[s.axis] + 1);
+  if (d.open_axis == s.axis) g += kCs2 * (s.rho_inlet - s.rho_outlet) / static_cast<double>(d.whole[s.axis] + 1);
   return g;
 }
 

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "lbm/collision.hpp"
+#include "lbm/communicator.hpp"
 #include "lbm/fluid_domain.hpp"
 
 namespace shearperm::lbm {
@@ -44,6 +45,8 @@ struct FlowSettings {
   // jump along the slowest mode once the mean velocity converges geometrically
   // (lbm/mode_extrapolation.hpp); keeps each node's ρ and u from the last check (32 B a node)
   bool extrapolate = true;
+  // the ranks of a decomposed domain (FluidDomain::peers); null: one rank, the whole image
+  Communicator* comm = nullptr;
 };
 
 struct FlowField {

@@ -14,6 +14,7 @@ FluidDomain build_fluid_domain(const std::array<std::int64_t, 3>& n, const std::
   d.n = n;
   d.periodic = periodic;
   d.open_axis = open_axis;
+  d.whole = n;
   std::vector<std::int64_t> node_of_voxel(solid.size(), -1);
   for (std::size_t v = 0; v < solid.size(); ++v)
     if (!solid[v]) {
@@ -54,6 +55,7 @@ FluidDomain build_fluid_domain(const std::array<std::int64_t, 3>& n, const std::
       d.upstream[q * nodes + node] = static_cast<std::int32_t>(up);
     }
   }
+  d.updated = d.interior = d.nodes();
   return d;
 }
 

@@ -7,6 +7,7 @@
 
 #include "lbm/d3q19.hpp"
 #include "lbm/percolation.hpp"
+#include "lbm/slab_percolation.hpp"
 
 namespace shearperm::lbm {
 namespace {
@@ -21,32 +22,31 @@ void validate(const PermeabilityRequest& r) {
   if (r.boundary == Boundary::pressure && r.n[r.axis] < 2) throw std::invalid_argument("--bc pressure needs at least 2 voxels along --axis");
   if (r.max_steps <= 0 || r.check_every <= 0) throw std::invalid_argument("--max-steps must be positive");
   if (!(r.tolerance > 0)) throw std::invalid_argument("--tol must be positive");
-  bool any_pore = false;
-  for (std::uint8_t v : r.solid) any_pore = any_pore || v == 0;
-  if (!any_pore) throw std::invalid_argument("the image is all solid: there is no pore space to flow through");
 }
 
 Relaxation relaxation_for(const PermeabilityRequest& r) {
   return r.collision == Collision::bgk ? bgk(r.tau) : trt(r.tau, r.magic);
 }
 
-double pore_fraction(const std::vector<std::uint8_t>& solid) {
-  std::size_t pores = 0;
-  for (std::uint8_t v : solid) pores += v == 0;
-  return static_cast<double>(pores) / static_cast<double>(solid.size());
+/// The pore voxels of the whole image (all ranks').
+double pore_count(const std::vector<std::uint8_t>& solid, Communicator& comm) {
+  double pores = static_cast<double>(std::count(solid.begin(), solid.end(), std::uint8_t{0}));
+  comm.sum(std::span<double>(&pores, 1));
+  return pores;
 }
 
 /// |Q_first - Q_last| / mean of the mass fluxes Σ ρu through the first and last layers normal to the
 /// axis (ρu, not u: with a pressure drop the density varies by Δρ along the axis).
-double face_flux_mismatch(const FluidDomain& d, const FlowField& flow, int axis) {
+double face_flux_mismatch(const FluidDomain& d, const FlowField& flow, int axis, Communicator& comm) {
   const std::vector<double>& u = axis == 0 ? flow.ux : axis == 1 ? flow.uy : flow.uz;
-  double first = 0, last = 0;
-  for (std::size_t node = 0; node < d.nodes(); ++node) {
-    const std::int64_t v = d.voxel_of_node[node];
-    const std::int64_t x[3] = {v % d.n[0], (v / d.n[0]) % d.n[1], v / (d.n[0] * d.n[1])};
-    if (x[axis] == 0) first += flow.rho[node] * u[node];
-    if (x[axis] == d.n[axis] - 1) last += flow.rho[node] * u[node];
+  double flux[2] = {0, 0};  // first, last layer
+  for (std::size_t node = 0; node < d.updated; ++node) {
+    const std::array<std::int64_t, 3> x = d.global_position(node);
+    if (x[axis] == 0) flux[0] += flow.rho[node] * u[node];
+    if (x[axis] == d.whole[axis] - 1) flux[1] += flow.rho[node] * u[node];
   }
+  comm.sum(flux);
+  const double first = flux[0], last = flux[1];
   const double mean = 0.5 * (first + last);
   return mean != 0 ? std::abs(first - last) / std::abs(mean) : 0.0;
 }
@@ -80,20 +80,33 @@ std::uint64_t permeability_memory_bytes(const PermeabilityRequest& r) {
 }
 
 PermeabilityResult compute_permeability(const PermeabilityRequest& r) {
+  Slab whole;
+  whole.axis = r.axis, whole.whole = r.n, whole.last = r.n[r.axis >= 0 && r.axis < 3 ? r.axis : 0];
+  SerialCommunicator serial;
+  return compute_permeability(r, whole, serial);
+}
+
+PermeabilityResult compute_permeability(const PermeabilityRequest& r, const Slab& slab, Communicator& comm) {
   const auto start = std::chrono::steady_clock::now();
   validate(r);
+  if (comm.distributed() && (r.mirror || slab.axis != r.axis))
+    throw std::invalid_argument("a run over several ranks splits the image along the flow axis and cannot --mirror");
+  if (r.n != slab.owned_dimensions()) throw std::invalid_argument("the image part differs from its slab's layers");
   PermeabilityResult out;
-  out.porosity = pore_fraction(r.solid);
+  const double voxels = static_cast<double>(slab.whole[0] * slab.whole[1] * slab.whole[2]);
+  const double pores_given = pore_count(r.solid, comm);
+  if (pores_given == 0) throw std::invalid_argument("the image is all solid: there is no pore space to flow through");
+  out.porosity = pores_given / voxels;
   const int a1 = (r.axis + 1) % 3, a2 = (r.axis + 2) % 3;
-  out.area = static_cast<double>(r.n[a1] * r.n[a2]) * r.dx * r.dx;
+  out.area = static_cast<double>(slab.whole[a1] * slab.whole[a2]) * r.dx * r.dx;
 
   // phase 1: only the pore space connected from inlet to outlet carries flow
   const bool pressure = r.boundary == Boundary::pressure;
   const std::array<bool, 3> periodic = pressure ? std::array<bool, 3>{false, false, false} : std::array<bool, 3>{true, true, true};
-  const PercolatingPores pores = keep_percolating_pores(r.n, r.solid, r.axis, periodic);
-  out.percolating_porosity = static_cast<double>(pores.kept) / static_cast<double>(r.solid.size());
+  const PercolatingPores pores = keep_percolating_pores(slab, r.solid, periodic, comm);
+  out.percolating_porosity = static_cast<double>(pores.kept) / voxels;
   out.percolating = pores.percolating();
-  out.n = r.n;
+  out.n = slab.whole;
   if (!out.percolating) {
     out.converged = true;  // k = 0 is exact: no path from inlet to outlet
     out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -102,11 +115,16 @@ PermeabilityResult compute_permeability(const PermeabilityRequest& r) {
 
   // phase 2: the simulated domain: open faces along the axis, or fully periodic (optionally mirrored)
   std::vector<std::uint8_t> mask = pores.solid;
+  Slab simulated = slab;
+  simulated.wraps = !pressure;
   if (r.mirror) {
     mask = mirror_along(r.n, mask, r.axis);
     out.n[r.axis] *= 2;
+    simulated.whole = out.n, simulated.last = out.n[r.axis];
   }
-  const FluidDomain domain = build_fluid_domain(out.n, mask, periodic, pressure ? r.axis : -1);
+  const FluidDomain domain = build_slab_domain(simulated, with_halo_layers(simulated, mask, comm), periodic, pressure ? r.axis : -1);
+  double fluid_nodes = static_cast<double>(domain.updated);
+  comm.sum(std::span<double>(&fluid_nodes, 1));
   // the drive acts between the ghost planes (pressure) or over the period
   out.length = static_cast<double>(out.n[r.axis] + (pressure ? 1 : 0)) * r.dx;
 
@@ -131,6 +149,7 @@ PermeabilityResult compute_permeability(const PermeabilityRequest& r) {
   s.checkpoint_path = r.checkpoint;
   s.checkpoint_interval_s = r.checkpoint_interval_s;
   s.resume = r.resume;
+  if (comm.distributed()) s.comm = &comm;
   const auto t_solve = std::chrono::steady_clock::now();
   out.flow = solve_flow(domain, s);
   const double solve_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_solve).count();
@@ -143,11 +162,11 @@ PermeabilityResult compute_permeability(const PermeabilityRequest& r) {
   out.k = out.k_lattice * r.dx * r.dx;
   out.k_dissipation = permeability_from_dissipation(out.flow, s, domain) * r.dx * r.dx;
   out.max_mach = out.flow.max_speed / std::sqrt(kCs2);
-  const double interstitial = out.flow.superficial[r.axis] * static_cast<double>(domain.voxels()) / static_cast<double>(domain.nodes());
+  const double interstitial = out.flow.superficial[r.axis] * static_cast<double>(domain.voxels()) / fluid_nodes;
   out.reynolds = interstitial * std::sqrt(std::max(out.k_lattice, 0.0)) / s.relaxation.viscosity();
-  out.flux_mismatch = face_flux_mismatch(domain, out.flow, r.axis);
-  out.fluid_nodes = static_cast<std::int64_t>(domain.nodes());
-  out.mflups = static_cast<double>(domain.nodes()) * static_cast<double>(out.flow.steps_run) / solve_s / 1e6;
+  out.flux_mismatch = face_flux_mismatch(domain, out.flow, r.axis, comm);
+  out.fluid_nodes = static_cast<std::int64_t>(fluid_nodes);
+  out.mflups = fluid_nodes * static_cast<double>(out.flow.steps_run) / solve_s / 1e6;
   out.voxel_of_node = domain.voxel_of_node;
   out.velocity_scale = s.relaxation.viscosity() * r.dx * r.dx / driving_gradient(s, domain);
   out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -8,7 +8,9 @@
 #include <string>
 #include <vector>
 
+#include "lbm/communicator.hpp"
 #include "lbm/flow_solver.hpp"
+#include "lbm/slab_domain.hpp"
 
 namespace shearperm::lbm {
 
@@ -68,6 +70,14 @@ struct PermeabilityResult {
 /// tolerance <= 0, mirror with the pressure boundary, an axis of fewer than 2 voxels (pressure); std::runtime_error when the run diverges. A non-percolating image returns
 /// k = 0 with percolating = false, without running.
 PermeabilityResult compute_permeability(const PermeabilityRequest& request);
+
+/// The same over the ranks of `comm`, each holding the layers of `slab` (request.n is
+/// slab.owned_dimensions(), request.solid those layers; the slab axis is the flow axis); collective.
+/// Every rank returns the whole image's numbers, which equal the one-rank run's but for the order
+/// of the global sums; voxel_of_node, the flow fields and the node dissipations are the rank's own
+/// nodes. Throws as above, and std::invalid_argument for --mirror over several ranks or a slab that
+/// disagrees with the request.
+PermeabilityResult compute_permeability(const PermeabilityRequest& request, const Slab& slab, Communicator& comm);
 
 /// Peak memory compute_permeability will take for `request` (bytes), counted from the image before
 /// anything large is allocated: per voxel of the simulated domain, the image its caller read, the

@@ -20,7 +20,9 @@ packages=(
   # the report's browser test opens OUT/report/index.html in headless Chromium
   chromium
   # external codes for cross-checks and peer benchmarks (later issues)
-  yade openfoam libplb-dev libopenmpi-dev liggghts
+  yade openfoam libplb-dev liggghts
+  # MPI: `mpirun -n R shearperm perm` (domain-decomposed LBM) and its tests
+  openmpi-bin libopenmpi-dev
 )
 
 missing=()

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <fstream>
 #include <map>
+#include <stdexcept>
+#include <string>
 
 #include <fmt/format.h>
 
@@ -93,9 +95,63 @@ std::array<double, 3> three_numbers(const HeaderEntry& entry, const std::string&
   return v;
 }
 
+/// Refuses a voxel other than 0 and 255, naming it by its coordinates in the whole image (`lo`:
+/// where `image` starts in it).
+void check_binary(const Image& image, const std::array<std::int64_t, 3>& lo, const std::string& raw, const std::array<std::int64_t, 3>& whole) {
+  const VoxelGrid& g = image.grid;
+  for (std::size_t idx = 0; idx < image.data.size(); ++idx) {
+    const std::uint8_t v = image.data[idx];
+    if (v == kPore || v == kSolid) continue;
+    const auto i = static_cast<std::int64_t>(idx) % g.n[0] + lo[0];
+    const auto j = (static_cast<std::int64_t>(idx) / g.n[0]) % g.n[1] + lo[1];
+    const auto k = static_cast<std::int64_t>(idx) / (g.n[0] * g.n[1]) + lo[2];
+    throw InputError(raw, 0, fmt::format("voxel ({},{},{}) at byte {} has value {}, not 0 (pore) or 255 (solid)", i, j, k, i + whole[0] * (j + whole[1] * k), v),
+                     "threshold the image to a binary 0/255 image first");
+  }
+}
+
 }  // namespace
 
 Image read_metaimage(const fs::path& mhd_path) {
+  const MetaImageFile f = read_metaimage_header(mhd_path);
+  const VoxelGrid& g = f.grid;
+  const std::string raw = f.raw.string();
+  std::ifstream in(f.raw, std::ios::binary);
+  if (!in) throw InputError(raw, 0, "cannot open the data file", "the .raw must lie beside the .mhd");
+  Image image(g);
+  in.read(reinterpret_cast<char*>(image.data.data()), static_cast<std::streamsize>(image.data.size()));
+  if (static_cast<std::size_t>(in.gcount()) != image.data.size()) throw InputError(raw, 0, "read fewer bytes than its size");
+  check_binary(image, {0, 0, 0}, raw, g.n);
+  return image;
+}
+
+Image read_metaimage_layers(const fs::path& mhd_path, int axis, std::int64_t first, std::int64_t last) {
+  const MetaImageFile f = read_metaimage_header(mhd_path);
+  if (axis < 0 || axis > 2 || first < 0 || last > f.grid.n[axis] || first >= last)
+    throw std::invalid_argument("layers " + std::to_string(first) + "-" + std::to_string(last) + " outside the image");
+  VoxelGrid g = f.grid;
+  std::array<std::int64_t, 3> lo{0, 0, 0};
+  lo[axis] = first;
+  g.n[axis] = last - first;
+  g.origin[axis] += static_cast<double>(first) * g.dx;
+  const std::string raw = f.raw.string();
+  std::ifstream in(f.raw, std::ios::binary);
+  if (!in) throw InputError(raw, 0, "cannot open the data file", "the .raw must lie beside the .mhd");
+  Image image(g);
+  const std::array<std::int64_t, 3> n = f.grid.n;
+  // one read per row of the part (a whole row when the slabs run along y or z)
+  for (std::int64_t k = 0; k < g.n[2]; ++k)
+    for (std::int64_t j = 0; j < g.n[1]; ++j) {
+      const std::int64_t at = lo[0] + n[0] * ((j + lo[1]) + n[1] * (k + lo[2]));
+      in.seekg(at);
+      in.read(reinterpret_cast<char*>(&image.data[static_cast<std::size_t>(g.n[0] * (j + g.n[1] * k))]), static_cast<std::streamsize>(g.n[0]));
+      if (in.gcount() != g.n[0]) throw InputError(raw, 0, "read fewer bytes than its size");
+    }
+  check_binary(image, lo, raw, n);
+  return image;
+}
+
+MetaImageFile read_metaimage_header(const fs::path& mhd_path) {
   const std::string file = mhd_path.string();
   const auto h = read_header(mhd_path);
 
@@ -141,8 +197,7 @@ Image read_metaimage(const fs::path& mhd_path) {
   const fs::path raw_path = mhd_path.parent_path() / data_file.value;
   const std::string raw = raw_path.string();
 
-  std::ifstream in(raw_path, std::ios::binary);
-  if (!in) throw InputError(file, data_file.line, "cannot open the data file " + raw, "the .raw must lie beside the .mhd");
+  if (!std::ifstream(raw_path, std::ios::binary)) throw InputError(file, data_file.line, "cannot open the data file " + raw, "the .raw must lie beside the .mhd");
   std::error_code ec;
   const auto bytes = fs::file_size(raw_path, ec);
   if (ec) throw InputError(raw, 0, "cannot read the file size: " + ec.message());
@@ -151,21 +206,7 @@ Image read_metaimage(const fs::path& mhd_path) {
                      fmt::format("holds {} bytes but DimSize {}x{}x{} (line {} of {}) needs {}", bytes, g.n[0], g.n[1], g.n[2],
                                  dims.line, file, g.size()),
                      bytes < g.size() ? "the data file is truncated" : "the header and the data disagree");
-
-  Image image(g);
-  in.read(reinterpret_cast<char*>(image.data.data()), static_cast<std::streamsize>(image.data.size()));
-  if (static_cast<std::size_t>(in.gcount()) != image.data.size()) throw InputError(raw, 0, "read fewer bytes than its size");
-  for (std::size_t idx = 0; idx < image.data.size(); ++idx) {
-    const std::uint8_t v = image.data[idx];
-    if (v != kPore && v != kSolid) {
-      const auto i = static_cast<std::int64_t>(idx) % g.n[0];
-      const auto j = (static_cast<std::int64_t>(idx) / g.n[0]) % g.n[1];
-      const auto k = static_cast<std::int64_t>(idx) / (g.n[0] * g.n[1]);
-      throw InputError(raw, 0, fmt::format("voxel ({},{},{}) at byte {} has value {}, not 0 (pore) or 255 (solid)", i, j, k, idx, v),
-                       "threshold the image to a binary 0/255 image first");
-    }
-  }
-  return image;
+  return MetaImageFile{g, raw_path};
 }
 
 }  // namespace shearperm::voxel

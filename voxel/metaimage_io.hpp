@@ -17,4 +17,17 @@ void write_metaimage(const std::filesystem::path& mhd_path, const Image& image);
 /// (truncated or too long), or a value other than 0 and 255 (naming the first offending voxel).
 Image read_metaimage(const std::filesystem::path& mhd_path);
 
+/// A MetaImage's grid and data file, checked as read_metaimage checks them (the data file's size
+/// included), without reading the data.
+struct MetaImageFile {
+  VoxelGrid grid;
+  std::filesystem::path raw;
+};
+MetaImageFile read_metaimage_header(const std::filesystem::path& mhd_path);
+
+/// Layers [first, last) along `axis` of the image (a rank's slab), its grid's origin moved to the
+/// first layer; reads only those bytes. Throws as read_metaimage, and std::invalid_argument for
+/// layers outside the image.
+Image read_metaimage_layers(const std::filesystem::path& mhd_path, int axis, std::int64_t first, std::int64_t last);
+
 }  // namespace shearperm::voxel

@@ -1,6 +1,7 @@
 // shearperm perm IMG.mhd --axis x|y|z [--collision bgk|trt] [--tau T] [--bc pressure|periodic] [--mirror] [--tol E] [--vti F]
 //                [--checkpoint FILE [--resume]]
 #include <cstdio>
+#include <cstdlib>
 #include <memory>
 #include <unistd.h>
 
@@ -19,6 +20,61 @@ struct PermOptions {
 };
 
 int axis_index(const std::string& axis) { return axis == "x" ? 0 : axis == "y" ? 1 : 2; }
+
+/// This rank's part of the image: the whole image on one rank; over several, the slab of whole
+/// layers along the flow axis that balances the pore voxels (counted from a first pass in which
+/// each rank reads an equal share of the layers), read alone.
+struct PermImage {
+  voxel::Image image;
+  lbm::Slab slab;
+};
+
+PermImage read_part(const std::string& path, int axis, lbm::Communicator& world) {
+  PermImage part;
+  if (!world.distributed()) {
+    part.image = voxel::read_metaimage(path);
+    part.slab.axis = axis, part.slab.whole = part.image.grid.n, part.slab.last = part.image.grid.n[axis];
+    return part;
+  }
+  const voxel::MetaImageFile file = voxel::read_metaimage_header(path);
+  const std::int64_t layers = file.grid.n[axis];
+  const int R = world.size(), me = world.rank();
+  if (layers < R)
+    throw InputError(path, 0, std::to_string(R) + " ranks for " + std::to_string(layers) + " layers along the flow axis", "run on fewer ranks");
+  std::vector<std::int64_t> pores_per_layer;
+  {
+    const std::int64_t first = layers * me / R, last = layers * (me + 1) / R;
+    const voxel::Image share = voxel::read_metaimage_layers(path, axis, first, last);
+    std::array<std::int64_t, 3> n = share.grid.n;
+    pores_per_layer.assign(static_cast<std::size_t>(last - first), 0);
+    for (std::int64_t k = 0; k < n[2]; ++k)
+      for (std::int64_t j = 0; j < n[1]; ++j)
+        for (std::int64_t i = 0; i < n[0]; ++i) {
+          const std::int64_t x[3] = {i, j, k};
+          pores_per_layer[static_cast<std::size_t>(x[axis])] += share.data[static_cast<std::size_t>(i + n[0] * (j + n[1] * k))] == voxel::kPore;
+        }
+  }
+  pores_per_layer = world.gather_at_root(pores_per_layer);
+  world.broadcast(pores_per_layer);
+  std::vector<std::int64_t> bounds;
+  try {
+    bounds = lbm::balanced_slabs(pores_per_layer, R);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(path, 0, e.what());
+  }
+  part.slab.axis = axis, part.slab.whole = file.grid.n, part.slab.rank = me, part.slab.ranks = R;
+  part.slab.first = bounds[static_cast<std::size_t>(me)], part.slab.last = bounds[static_cast<std::size_t>(me) + 1];
+  part.image = voxel::read_metaimage_layers(path, axis, part.slab.first, part.slab.last);
+  return part;
+}
+
+/// How many ranks share this machine's memory (the launcher says; 1 without one).
+int ranks_on_this_machine(const lbm::Communicator& world) {
+  if (!world.distributed()) return 1;
+  for (const char* v : {"OMPI_COMM_WORLD_LOCAL_SIZE", "MPI_LOCALNRANKS", "SLURM_NTASKS_PER_NODE"})
+    if (const char* s = std::getenv(v)) return std::max(1, std::atoi(s));
+  return world.size();
+}
 }  // namespace
 
 Subcommand add_perm(CLI::App& root, const GlobalOptions& global) {
@@ -48,26 +104,35 @@ Subcommand add_perm(CLI::App& root, const GlobalOptions& global) {
   return {cmd, [opt, &global] {
     auto r = opt->request;
     if (r.resume && r.checkpoint.empty()) throw InputError("--resume needs --checkpoint FILE", "name the checkpoint to continue from");
-    // progress on stderr for long runs: a terminal only, and not with --quiet
+    lbm::Communicator& world = *global.world;
+    const bool rank0 = world.rank() == 0;
+    if (world.distributed() && !opt->vti.empty())
+      throw InputError("--vti is not written by a run over several ranks", "run the image on one rank for its velocity field");
+    // progress on stderr for long runs: a terminal only, rank 0 only, and not with --quiet
     auto progress_shown = std::make_shared<bool>(false);
-    if (!global.quiet && ::isatty(STDERR_FILENO) == 1)
+    if (!global.quiet && rank0 && ::isatty(STDERR_FILENO) == 1)
       r.on_check = [max = r.max_steps, tol = r.tolerance, progress_shown](long step, double change) {
         *progress_shown = true;
         std::fprintf(stderr, "\rperm: step %ld of at most %ld, relative change %.2e (converged below %.0e)   ", step, max, change, tol);
         std::fflush(stderr);
       };
-    const voxel::Image image = voxel::read_metaimage(opt->image);
-    r.n = image.grid.n;
-    r.solid = image.data;
-    r.dx = image.grid.dx;
     r.axis = axis_index(opt->axis);
     r.collision = opt->collision == "bgk" ? lbm::Collision::bgk : lbm::Collision::trt;
     r.boundary = opt->bc == "pressure" ? lbm::Boundary::pressure : lbm::Boundary::periodic;
     r.precision = opt->precision == "float" ? lbm::Precision::single : lbm::Precision::double_;
-    // before anything large is allocated: refuse an image the machine cannot hold
-    const std::uint64_t memory_estimate = lbm::permeability_memory_bytes(r);
-    require_memory(opt->image, "the lattice Boltzmann solve", memory_estimate, "use a coarser voxel, a smaller box or --precision float");
-    if (!global.quiet && ::isatty(STDERR_FILENO) == 1)
+    const PermImage part = read_part(opt->image, r.axis, world);
+    r.n = part.image.grid.n;
+    r.solid = part.image.data;
+    r.dx = part.image.grid.dx;
+    if (world.distributed() && !r.checkpoint.empty())
+      r.checkpoint += ".rank" + std::to_string(world.rank()) + "of" + std::to_string(world.size());
+    // before anything large is allocated: refuse an image the machine cannot hold (the ranks
+    // started on this machine share its memory)
+    double estimate = static_cast<double>(lbm::permeability_memory_bytes(r));
+    world.max(std::span<double>(&estimate, 1));
+    const auto memory_estimate = static_cast<std::uint64_t>(estimate) * static_cast<std::uint64_t>(ranks_on_this_machine(world));
+    require_memory(opt->image, "the lattice Boltzmann solve", memory_estimate, "use a coarser voxel, a smaller box, more machines or --precision float");
+    if (!global.quiet && rank0 && ::isatty(STDERR_FILENO) == 1)
       std::fprintf(stderr, "perm: memory estimate %s (%s available)\n", format_bytes(memory_estimate).c_str(),
                    format_bytes(available_memory_bytes()).c_str());
     lbm::PermeabilityResult res;
@@ -77,14 +142,15 @@ Subcommand add_perm(CLI::App& root, const GlobalOptions& global) {
         if (*shown) std::fputc('\n', stderr);
       });
       try {
-        res = lbm::compute_permeability(r);
+        res = lbm::compute_permeability(r, part.slab, world);
       } catch (const std::invalid_argument& e) {
         throw InputError(opt->image, 0, e.what());
       }
     }
     if (!opt->vti.empty() && res.percolating)
-      lbm::write_velocity_vti(opt->vti, res.n, r.dx, image.grid.origin, res.voxel_of_node, res.flow.ux, res.flow.uy, res.flow.uz,
+      lbm::write_velocity_vti(opt->vti, res.n, r.dx, part.image.grid.origin, res.voxel_of_node, res.flow.ux, res.flow.uy, res.flow.uz,
                               res.velocity_scale);
+    if (!rank0) return;
     emit_json({{"k", res.k},
                {"k_darcy", res.k / lbm::kDarcy},
                {"k_dissipation", res.k_dissipation},
@@ -109,6 +175,7 @@ Subcommand add_perm(CLI::App& root, const GlobalOptions& global) {
                {"mirror", r.mirror},
                {"precision", opt->precision},
                {"fluid_nodes", res.fluid_nodes},
+               {"ranks", world.size()},
                {"memory_estimate_bytes", memory_estimate},
                {"mflups", res.mflups},
                {"wall_s", res.wall_s},

@@ -15,6 +15,7 @@
 #include <optional>
 
 #include "core/seconds_since.hpp"
+#include "lbm/communicator.hpp"
 #include "voxel/geometry.hpp"
 #include "voxel/particles_io.hpp"
 
@@ -24,6 +25,7 @@ namespace shearperm::app {
 struct GlobalOptions {
   int threads = 0;  // 0: OpenMP's default
   bool quiet = false;
+  lbm::Communicator* world = nullptr;  // the ranks of an mpirun launch, or one rank (main() sets it)
 };
 
 /// One subcommand: its CLI11 node and what to run when it was chosen.

@@ -1,12 +1,40 @@
 // shearperm command line: one CLI11 subcommand per file (docs/cli.md).
 // Exit codes: 0 success, 2 bad input (one line on stderr), 1 any other failure.
 #include <iostream>
+#include <memory>
+#include <string>
 #include <vector>
 
 #include <omp.h>
 
 #include "common.hpp"
 #include "core/error.hpp"
+#include "lbm/mpi_communicator.hpp"
+
+namespace {
+
+/// Under mpirun: only `perm` runs over ranks. A failure on any rank ends every rank's run: that
+/// rank prints one line naming itself and aborts the job, so no rank waits forever in a collective.
+int run_on_ranks(std::vector<shearperm::app::Subcommand>& subcommands, shearperm::lbm::MpiSession& mpi) {
+  using namespace shearperm;
+  const lbm::Communicator& world = mpi.world();
+  const std::string who = "shearperm: rank " + std::to_string(world.rank()) + " of " + std::to_string(world.size()) + ": ";
+  for (auto& sc : subcommands) {
+    if (!sc.app->parsed()) continue;
+    if (sc.app->get_name() != "perm")
+      mpi.abort_all(who + "`" + sc.app->get_name() + "` runs on one rank only; run it without mpirun (only `perm` is split over ranks)", 2);
+    try {
+      sc.run();
+    } catch (const InputError& e) {
+      mpi.abort_all(who + one_line(e.what()), 2);
+    } catch (const std::exception& e) {
+      mpi.abort_all(who + one_line(e.what()), 1);
+    }
+  }
+  return 0;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace shearperm;
@@ -47,6 +75,15 @@ int main(int argc, char** argv) {
     return 2;
   }
   if (global.threads > 0) omp_set_num_threads(global.threads);
+  std::unique_ptr<lbm::MpiSession> mpi;
+  try {
+    mpi = std::make_unique<lbm::MpiSession>();
+  } catch (const std::exception& e) {
+    std::cerr << "shearperm: " << one_line(e.what()) << "\n";
+    return 1;
+  }
+  global.world = &mpi->world();
+  if (global.world->distributed()) return run_on_ranks(subcommands, *mpi);
   try {
     for (auto& sc : subcommands)
       if (sc.app->parsed()) sc.run();
