@@ -13,6 +13,7 @@
 #include "core/hash.hpp"
 #include "lbm/checkpoint.hpp"
 #include "lbm/d3q19.hpp"
+#include "lbm/exact_sum.hpp"
 #include "lbm/huge_buffer.hpp"
 #include "lbm/mode_extrapolation.hpp"
 
@@ -518,17 +519,18 @@ FlowField solve_flow_stored_as(const FluidDomain& d, const FlowSettings& s) {
     const bool record = out.steps % s.check_every == 0;
     step_once(d, s, table, out.steps, record, h, refs, halo, out);
     if (!record) continue;
-    double sum[3] = {0, 0, 0}, extremes[3] = {0, -1e300, -1e300};  // max speed, max ρ, -min ρ
+    ExactSum sum[3];
+    double extremes[3] = {0, -1e300, -1e300};  // max speed, max ρ, -min ρ
     for (std::size_t n = 0; n < d.updated; ++n) {
-      sum[0] += out.ux[n], sum[1] += out.uy[n], sum[2] += out.uz[n];
+      sum[0].add(out.ux[n]), sum[1].add(out.uy[n]), sum[2].add(out.uz[n]);
       extremes[0] = std::max(extremes[0], std::sqrt(out.ux[n] * out.ux[n] + out.uy[n] * out.uy[n] + out.uz[n] * out.uz[n]));
       extremes[1] = std::max(extremes[1], out.rho[n]), extremes[2] = std::max(extremes[2], -out.rho[n]);
     }
-    comm.sum(sum);
+    sum_over_ranks(sum, comm);
     comm.max(extremes);
     const double vmax = extremes[0];
     check_stability(vmax, -extremes[2], extremes[1], out.steps);
-    for (int c = 0; c < 3; ++c) out.superficial[c] = sum[c] / static_cast<double>(d.voxels());
+    for (int c = 0; c < 3; ++c) out.superficial[c] = sum[c].value() / static_cast<double>(d.voxels());
     out.max_speed = vmax;
     const double now = out.superficial[s.axis];
     out.relative_change = std::abs(now - previous) / std::max(std::abs(now), 1e-300);
@@ -557,13 +559,15 @@ FlowField solve_flow_stored_as(const FluidDomain& d, const FlowSettings& s) {
   if (open) fill_ghosts(d, s, out.steps, refs, h);
   halo.exchange(out.steps + 1, h);
   out.node_dissipation.resize(d.updated);
+  ExactSum dissipation[1];
   for (std::size_t n = 0; n < d.updated; ++n) {
     double f[kQ];
     for (int q = 0; q < kQ; ++q) f[q] = static_cast<double>(h[pre_collision_slot(table, N, out.steps, q, n)]) + kW[q];
     out.node_dissipation[n] = local_dissipation(f, s.relaxation, s.force);
-    out.dissipation += out.node_dissipation[n];
+    dissipation[0].add(out.node_dissipation[n]);
   }
-  comm.sum(std::span<double>(&out.dissipation, 1));
+  sum_over_ranks(dissipation, comm);
+  out.dissipation = dissipation[0].value();
   return out;
 }
 

@@ -2,7 +2,9 @@
 
 #include <mpi.h>
 
+#include <chrono>
 #include <cstdio>
+#include <thread>
 #include <cstdlib>
 
 #include "core/error.hpp"
@@ -84,6 +86,9 @@ MpiSession::~MpiSession() {
 Communicator& MpiSession::world() { return *world_; }
 
 void MpiSession::abort_all(const std::string& message, int exit_code) {
+  // the same bad input fails every rank alike: rank 0 speaks and ends the job, while the others
+  // wait a moment, so that one line comes out; a failure of one rank alone is printed by it
+  if (active_ && world_->rank() != 0) std::this_thread::sleep_for(std::chrono::milliseconds(500));
   std::fprintf(stderr, "%s\n", message.c_str());
   std::fflush(stderr);
   if (active_) MPI_Abort(MPI_COMM_WORLD, exit_code);

@@ -24,7 +24,8 @@ class MpiSession {
   /// The world's communicator (one rank when MPI is not active).
   Communicator& world();
   /// Ends every rank's run after one rank failed: prints `message` as one line on stderr and aborts
-  /// the job with `exit_code` (no rank is left waiting in a collective).
+  /// the job with `exit_code` (no rank is left waiting in a collective; mpirun adds its own notice).
+  /// Ranks other than 0 wait half a second first, so that an error every rank meets prints once.
   [[noreturn]] void abort_all(const std::string& message, int exit_code);
 
  private:

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "lbm/d3q19.hpp"
+#include "lbm/exact_sum.hpp"
 #include "lbm/percolation.hpp"
 #include "lbm/slab_percolation.hpp"
 
@@ -39,14 +40,14 @@ double pore_count(const std::vector<std::uint8_t>& solid, Communicator& comm) {
 /// axis (ρu, not u: with a pressure drop the density varies by Δρ along the axis).
 double face_flux_mismatch(const FluidDomain& d, const FlowField& flow, int axis, Communicator& comm) {
   const std::vector<double>& u = axis == 0 ? flow.ux : axis == 1 ? flow.uy : flow.uz;
-  double flux[2] = {0, 0};  // first, last layer
+  ExactSum flux[2];  // first, last layer
   for (std::size_t node = 0; node < d.updated; ++node) {
     const std::array<std::int64_t, 3> x = d.global_position(node);
-    if (x[axis] == 0) flux[0] += flow.rho[node] * u[node];
-    if (x[axis] == d.whole[axis] - 1) flux[1] += flow.rho[node] * u[node];
+    if (x[axis] == 0) flux[0].add(flow.rho[node] * u[node]);
+    if (x[axis] == d.whole[axis] - 1) flux[1].add(flow.rho[node] * u[node]);
   }
-  comm.sum(flux);
-  const double first = flux[0], last = flux[1];
+  sum_over_ranks(flux, comm);
+  const double first = flux[0].value(), last = flux[1].value();
   const double mean = 0.5 * (first + last);
   return mean != 0 ? std::abs(first - last) / std::abs(mean) : 0.0;
 }

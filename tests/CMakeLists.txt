@@ -20,11 +20,23 @@ shearperm_gtest(test_voxel LIBS shearperm_voxel
   SOURCES voxel/test_io.cpp voxel/test_voxelizers.cpp voxel/test_morphology.cpp voxel/test_surface_area.cpp)
 target_compile_definitions(test_voxel PRIVATE SHEARPERM_TEST_TMP="${CMAKE_BINARY_DIR}/test-tmp")
 
-add_executable(test_lbm lbm/test_channel_flows.cpp lbm/test_checkpoint.cpp lbm/test_permeability.cpp lbm/test_boundary_comparison.cpp
+add_executable(test_lbm lbm/test_slab_domain.cpp lbm/test_channel_flows.cpp lbm/test_checkpoint.cpp lbm/test_permeability.cpp lbm/test_boundary_comparison.cpp
   lbm/test_sphere_array.cpp lbm/test_mode_extrapolation.cpp lbm/test_reference_kernel.cpp)
 target_link_libraries(test_lbm PRIVATE shearperm_lbm shearperm_voxel GTest::gtest_main)
 gtest_discover_tests(test_lbm TEST_FILTER -*Slow* PROPERTIES LABELS unit ENVIRONMENT ${SHEARPERM_TEST_OMP} DISCOVERY_TIMEOUT 60)
 gtest_discover_tests(test_lbm TEST_FILTER *Slow* TEST_SUFFIX .slow PROPERTIES LABELS slow TIMEOUT 3600 ENVIRONMENT ${SHEARPERM_TEST_OMP} DISCOVERY_TIMEOUT 60)
+# the LBM over two MPI ranks against one rank and the physics (lbm/test_ranks.cpp); CI runs as root,
+# which OpenMPI refuses unless told; skipped (not passed) where CMake found no MPI
+add_executable(test_lbm_ranks lbm/test_ranks.cpp)
+target_link_libraries(test_lbm_ranks PRIVATE shearperm_lbm_mpi shearperm_voxel GTest::gtest)
+if(SHEARPERM_HAVE_MPI AND MPIEXEC_EXECUTABLE)
+  add_test(NAME lbm.ranks COMMAND ${MPIEXEC_EXECUTABLE} -n 2 --oversubscribe $<TARGET_FILE:test_lbm_ranks>)
+  set_tests_properties(lbm.ranks PROPERTIES LABELS unit TIMEOUT 600
+    ENVIRONMENT "OMP_NUM_THREADS=1;OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;${SHEARPERM_TEST_OMP}")
+else()
+  add_test(NAME lbm.ranks COMMAND sh -c "echo 'MPI not found at configure time (libopenmpi-dev, openmpi-bin)'; exit 77")
+  set_tests_properties(lbm.ranks PROPERTIES LABELS unit SKIP_RETURN_CODE 77)
+endif()
 
 shearperm_gtest(test_dem LIBS shearperm_dem
   SOURCES dem/test_chung_ooi.cpp dem/test_conservation.cpp dem/test_reference_cluster.cpp dem/test_rigid_body.cpp dem/test_compaction.cpp dem/test_compaction_resume.cpp dem/test_simple_shear.cpp
@@ -58,6 +70,10 @@ shearperm_script_test(cli.shear cli/test_shear_cli.py unit 900)
 shearperm_script_test(cli.shear_resume cli/test_shear_resume.py unit 300)
 # a SIGKILL during the compaction, --resume from RUN/compaction.bin: the same packing and history
 shearperm_script_test(cli.compaction_resume cli/test_compaction_resume.py unit 300)
+# `mpirun -n 2 shearperm perm` against one rank, resume after a killed rank, bad input over ranks
+# (skipped without mpirun; CI runs as root, which OpenMPI refuses unless told)
+shearperm_script_test(cli.mpi_perm cli/test_mpi_perm.py unit 600)
+set_tests_properties(cli.mpi_perm PROPERTIES SKIP_RETURN_CODE 77)
 # quasi-static: halving the inertial number leaves the stress ratio unchanged (two runs of the small scene)
 shearperm_script_test(shear.inertial_number shear/check_inertial_number.py slow 3600)
 # YADE on the same scenes: impacts (Chung & Ooi 1-2, oblique Mindlin), compaction, simple shear (tests/yade/)
