@@ -124,8 +124,11 @@ PermeabilityResult compute_permeability(const PermeabilityRequest& r, const Slab
     simulated.whole = out.n, simulated.last = out.n[r.axis];
   }
   const FluidDomain domain = build_slab_domain(simulated, with_halo_layers(simulated, mask, comm), periodic, pressure ? r.axis : -1);
-  double fluid_nodes = static_cast<double>(domain.updated);
-  comm.sum(std::span<double>(&fluid_nodes, 1));
+  double counts[2] = {static_cast<double>(domain.updated), 0};  // fluid nodes, halo populations traded per two steps
+  for (const HaloPeer& p : domain.peers) counts[1] += static_cast<double>(p.owned_slots.size() + p.halo_slots.size());
+  comm.sum(counts);
+  const double fluid_nodes = counts[0];
+  out.halo_bytes_per_step = 0.5 * counts[1] * (r.precision == Precision::single ? sizeof(float) : sizeof(double));
   // the drive acts between the ghost planes (pressure) or over the period
   out.length = static_cast<double>(out.n[r.axis] + (pressure ? 1 : 0)) * r.dx;
 

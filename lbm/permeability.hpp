@@ -58,6 +58,7 @@ struct PermeabilityResult {
   double area = 0;               // [m²] normal to the axis, for the superficial velocity
   std::int64_t fluid_nodes = 0;
   double mflups = 0;
+  double halo_bytes_per_step = 0;  // sent by all ranks together per step (0 on one rank)
   double wall_s = 0;
   std::array<std::int64_t, 3> n{0, 0, 0};  // domain simulated (mirrored: twice the axis length)
   std::vector<std::int64_t> voxel_of_node; // for the velocity field output

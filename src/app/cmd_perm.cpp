@@ -176,6 +176,7 @@ Subcommand add_perm(CLI::App& root, const GlobalOptions& global) {
                {"precision", opt->precision},
                {"fluid_nodes", res.fluid_nodes},
                {"ranks", world.size()},
+               {"halo_bytes_per_step", res.halo_bytes_per_step},
                {"memory_estimate_bytes", memory_estimate},
                {"mflups", res.mflups},
                {"wall_s", res.wall_s},
