@@ -138,7 +138,27 @@ struct GhostReferences {
   std::vector<std::int32_t> nodes;           // ascending
   std::vector<std::int32_t> of_link;         // open link -> index in `nodes`
   std::vector<double> state;                 // kStride values per reference node
-  /// The first index in `nodes` at or after `node`.
+  // for the blocks of the node ranges the update runs over (all nodes, or the interior and the
+  // boundary of a rank's slab): block -> first index in `nodes` at or after the block's first node
+  // (a search per block cost 4% of the update)
+  struct Blocks {
+    std::size_t first = 0, end = 0;
+    std::vector<std::size_t> start;  // one per block, then one past the last
+  };
+  std::vector<Blocks> blocks;
+  void index_blocks(std::size_t first, std::size_t end) {
+    Blocks b{first, end, {}};
+    for (std::size_t n0 = first; n0 < end; n0 += kBlock) b.start.push_back(first_at_or_after(n0));
+    b.start.push_back(first_at_or_after(end));
+    blocks.push_back(std::move(b));
+  }
+  const std::vector<std::size_t>& starts(std::size_t first, std::size_t end) const {
+    for (const Blocks& b : blocks)
+      if (b.first == first && b.end == end) return b.start;
+    throw std::logic_error("no block index for this node range");
+  }
+
+ private:
   std::size_t first_at_or_after(std::size_t node) const {
     return static_cast<std::size_t>(std::lower_bound(nodes.begin(), nodes.end(), static_cast<std::int64_t>(node)) - nodes.begin());
   }
@@ -152,6 +172,8 @@ GhostReferences ghost_references(const FluidDomain& d) {
   for (const OpenLink& l : d.open_links)
     r.of_link.push_back(static_cast<std::int32_t>(std::lower_bound(r.nodes.begin(), r.nodes.end(), l.reference) - r.nodes.begin()));
   r.state.resize(GhostReferences::kStride * r.nodes.size());
+  r.index_blocks(0, d.updated);
+  if (d.interior != d.updated) r.index_blocks(0, d.interior), r.index_blocks(d.interior, d.updated);
   return r;
 }
 
@@ -358,6 +380,7 @@ void update_in_place(const FluidDomain& d, const FlowSettings& s, const HugeBuff
                      std::size_t first, std::size_t end, HugeBuffer<T>& h, GhostReferences& refs, FlowField& out) {
   const std::size_t N = d.nodes(), blocks = (end - first + kBlock - 1) / kBlock;
   const bool odd = step % 2 != 0;
+  const std::vector<std::size_t>& ref_start = refs.starts(first, end);
 #pragma omp parallel for schedule(static)
   for (std::size_t blk = 0; blk < blocks; ++blk) {
     const std::size_t n0 = first + blk * kBlock, count = std::min(kBlock, end - n0);
@@ -377,7 +400,7 @@ void update_in_place(const FluidDomain& d, const FlowSettings& s, const HugeBuff
       collide_block(buf, count, s.relaxation, s.force, &out.rho[n0], &out.ux[n0], &out.uy[n0], &out.uz[n0]);
     else
       collide_block(buf, count, s.relaxation, s.force, nullptr, nullptr, nullptr, nullptr);
-    for (std::size_t r = refs.first_at_or_after(n0), r_end = refs.first_at_or_after(n0 + count); r < r_end; ++r) {
+    for (std::size_t r = ref_start[blk], r_end = ref_start[blk + 1]; r < r_end; ++r) {
       const std::size_t i = static_cast<std::size_t>(refs.nodes[r]) - n0;
       record_reference_state(&refs.state[GhostReferences::kStride * r], [&](int q) { return static_cast<double>(static_cast<T>(buf[q][i] - kW[q])); });
     }

@@ -123,7 +123,8 @@ PermeabilityResult compute_permeability(const PermeabilityRequest& r, const Slab
     out.n[r.axis] *= 2;
     simulated.whole = out.n, simulated.last = out.n[r.axis];
   }
-  const FluidDomain domain = build_slab_domain(simulated, with_halo_layers(simulated, mask, comm), periodic, pressure ? r.axis : -1);
+  mask = with_halo_layers(simulated, std::move(mask), comm);
+  const FluidDomain domain = build_slab_domain(simulated, mask, periodic, pressure ? r.axis : -1);
   double counts[2] = {static_cast<double>(domain.updated), 0};  // fluid nodes, halo populations traded per two steps
   for (const HaloPeer& p : domain.peers) counts[1] += static_cast<double>(p.owned_slots.size() + p.halo_slots.size());
   comm.sum(counts);

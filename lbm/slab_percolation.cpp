@@ -183,7 +183,7 @@ PercolatingPores keep_percolating_pores(const Slab& s, const std::vector<std::ui
   return out;
 }
 
-std::vector<std::uint8_t> with_halo_layers(const Slab& s, const std::vector<std::uint8_t>& mask, Communicator& comm) {
+std::vector<std::uint8_t> with_halo_layers(const Slab& s, std::vector<std::uint8_t> mask, Communicator& comm) {
   const std::array<std::int64_t, 3> n = s.owned_dimensions();
   const int a = s.axis;
   if (s.ranks == 1) return mask;

@@ -20,7 +20,7 @@ PercolatingPores keep_percolating_pores(const Slab& slab, const std::vector<std:
                                         Communicator& comm);
 
 /// The owned layers `mask` with the neighbours' layers next to them added before and after, as
-/// build_slab_domain takes them; collective.
-std::vector<std::uint8_t> with_halo_layers(const Slab& slab, const std::vector<std::uint8_t>& mask, Communicator& comm);
+/// build_slab_domain takes them (on one rank, `mask` itself, not copied); collective.
+std::vector<std::uint8_t> with_halo_layers(const Slab& slab, std::vector<std::uint8_t> mask, Communicator& comm);
 
 }  // namespace shearperm::lbm
