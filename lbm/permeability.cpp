@@ -25,6 +25,18 @@ void validate(const PermeabilityRequest& r) {
   if (!(r.tolerance > 0)) throw std::invalid_argument("--tol must be positive");
 }
 
+/// Which axes wrap: the flow axis with a body force only; the lateral ones as asked (by default none
+/// between pressure faces, all with a body force).
+std::array<bool, 3> wrapping_axes(const PermeabilityRequest& r) {
+  const bool pressure = r.boundary == Boundary::pressure;
+  std::array<bool, 3> periodic{!pressure, !pressure, !pressure};
+  if (r.lateral_periodic) {
+    periodic[(r.axis + 1) % 3] = (*r.lateral_periodic)[0];
+    periodic[(r.axis + 2) % 3] = (*r.lateral_periodic)[1];
+  }
+  return periodic;
+}
+
 Relaxation relaxation_for(const PermeabilityRequest& r) {
   return r.collision == Collision::bgk ? bgk(r.tau) : trt(r.tau, r.magic);
 }
@@ -103,7 +115,7 @@ PermeabilityResult compute_permeability(const PermeabilityRequest& r, const Slab
 
   // phase 1: only the pore space connected from inlet to outlet carries flow
   const bool pressure = r.boundary == Boundary::pressure;
-  const std::array<bool, 3> periodic = pressure ? std::array<bool, 3>{false, false, false} : std::array<bool, 3>{true, true, true};
+  const std::array<bool, 3> periodic = wrapping_axes(r);
   const PercolatingPores pores = keep_percolating_pores(slab, r.solid, periodic, comm);
   out.percolating_porosity = static_cast<double>(pores.kept) / voxels;
   out.percolating = pores.percolating();

@@ -5,6 +5,7 @@
 #include <array>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -29,6 +30,9 @@ struct PermeabilityRequest {
   // (the paper's set-up); periodic: fully periodic, driven by a body force
   Boundary boundary = Boundary::pressure;
   bool mirror = false;              // periodic only: append the image reflected along the axis
+  // the axes other than the flow axis that wrap (the rest are no-slip walls); unset: none with
+  // `pressure`, all with `periodic` (a sheared specimen: its periodic x and z wrap, its platens are walls)
+  std::optional<std::array<bool, 2>> lateral_periodic;
   Precision precision = Precision::double_;  // storage of the populations
   double gradient = 1e-5;           // driving pressure gradient (= body force density), lattice units
   long max_steps = 100000;

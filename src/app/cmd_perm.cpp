@@ -15,7 +15,7 @@
 namespace shearperm::app {
 namespace {
 struct PermOptions {
-  std::string image, axis = "x", collision = "trt", bc = "pressure", precision = "double", vti, output;
+  std::string image, axis = "x", collision = "trt", bc = "pressure", precision = "double", vti, output, wrap;
   lbm::PermeabilityRequest request;
 };
 
@@ -68,6 +68,30 @@ PermImage read_part(const std::string& path, int axis, lbm::Communicator& world)
   return part;
 }
 
+/// --wrap AXES: which of the two lateral axes (in the order axis + 1, axis + 2) wrap.
+std::array<bool, 2> lateral_wrap(const std::string& axes, int flow_axis) {
+  std::array<bool, 2> wraps{false, false};
+  if (axes == "none") return wraps;
+  for (const char c : axes) {
+    const int a = c == 'x' ? 0 : c == 'y' ? 1 : c == 'z' ? 2 : -1;
+    if (a < 0) throw InputError("--wrap " + axes + ": '" + std::string(1, c) + "' is not an axis", "list lateral axes, e.g. --wrap xz, or none");
+    if (a == flow_axis)
+      throw InputError("--wrap " + axes + " names the flow axis", "the flow axis wraps with --bc periodic; list only the lateral axes");
+    wraps[a == (flow_axis + 1) % 3 ? 0 : 1] = true;
+  }
+  return wraps;
+}
+
+/// The lateral axes that wrapped, as --wrap spells them.
+std::string wrap_label(const lbm::PermeabilityRequest& r) {
+  const bool pressure = r.boundary == lbm::Boundary::pressure;
+  const std::array<bool, 2> w = r.lateral_periodic.value_or(std::array<bool, 2>{!pressure, !pressure});
+  std::string axes;
+  for (int a = 0; a < 3; ++a)
+    if ((a == (r.axis + 1) % 3 && w[0]) || (a == (r.axis + 2) % 3 && w[1])) axes += "xyz"[a];
+  return axes.empty() ? "none" : axes;
+}
+
 /// How many ranks share this machine's memory (the launcher says; 1 without one).
 int ranks_on_this_machine(const lbm::Communicator& world) {
   if (!world.distributed()) return 1;
@@ -90,6 +114,8 @@ Subcommand add_perm(CLI::App& root, const GlobalOptions& global) {
   cmd->add_option("--precision", opt->precision, "population storage: double, or float (half the memory traffic, double arithmetic)")
       ->capture_default_str()->check(CLI::IsMember({"float", "double"}));
   cmd->add_flag("--mirror", r.mirror, "with --bc periodic: append the image mirrored along the axis");
+  cmd->add_option("--wrap", opt->wrap, "the lateral axes that wrap, e.g. xz or none (the others are no-slip walls); default: none with "
+                                       "--bc pressure, both with --bc periodic");
   cmd->add_option("--gradient", r.gradient, "driving pressure gradient (= body force density), lattice units")->capture_default_str();
   cmd->add_option("--tol", r.tolerance, "converged when k changes by less than this between checks")->capture_default_str();
   cmd->add_option("--check-every", r.check_every, "steps between convergence checks")->capture_default_str();
@@ -119,6 +145,7 @@ Subcommand add_perm(CLI::App& root, const GlobalOptions& global) {
     r.axis = axis_index(opt->axis);
     r.collision = opt->collision == "bgk" ? lbm::Collision::bgk : lbm::Collision::trt;
     r.boundary = opt->bc == "pressure" ? lbm::Boundary::pressure : lbm::Boundary::periodic;
+    if (!opt->wrap.empty()) r.lateral_periodic = lateral_wrap(opt->wrap, r.axis);
     r.precision = opt->precision == "float" ? lbm::Precision::single : lbm::Precision::double_;
     const PermImage part = read_part(opt->image, r.axis, world);
     r.n = part.image.grid.n;
@@ -172,6 +199,7 @@ Subcommand add_perm(CLI::App& root, const GlobalOptions& global) {
                {"collision", opt->collision},
                {"tau", r.tau},
                {"bc", opt->bc},
+               {"wrap", wrap_label(r)},
                {"mirror", r.mirror},
                {"precision", opt->precision},
                {"fluid_nodes", res.fluid_nodes},

@@ -181,6 +181,32 @@ TEST(PressureBoundary, DuctAgreesWithBodyForceAndSeriesSolution) {
   }
 }
 
+// Lateral axes that wrap (a sheared specimen: periodic in x and z, walls at the platens): a plane
+// channel of H = 10 fluid layers between solid layers in z, flow along x, y wrapping. Between
+// pressure faces it gives the fully periodic body-force k (which PlanePoiseuille holds exact) to
+// 3e-6 (−1.3e-6 measured: the pressure drive's density drop along the channel, as the duct's 6e-7);
+// with walls where the image ends instead (the default), y's side walls cut k by 77%.
+TEST(PressureBoundary, WrappingLateralAxisGivesThePlaneChannel) {
+  const std::int64_t nx = 8, ny = 6, H = 10, nz = H + 2;
+  PermeabilityRequest r;
+  r.n = {nx, ny, nz};
+  r.solid.assign(static_cast<std::size_t>(nx * ny * nz), 0);
+  for (std::int64_t j = 0; j < ny; ++j)
+    for (std::int64_t i = 0; i < nx; ++i) r.solid[static_cast<std::size_t>(i + nx * j)] = r.solid[static_cast<std::size_t>(i + nx * (j + ny * (nz - 1)))] = 255;
+  r.tolerance = 1e-10;
+  r.boundary = Boundary::periodic;
+  const double k_periodic = compute_permeability(r).k;
+  r.boundary = Boundary::pressure;
+  r.lateral_periodic = std::array<bool, 2>{true, false};  // y wraps; z keeps its solid layers (and walls beyond)
+  const PermeabilityResult wrapped = compute_permeability(r);
+  r.lateral_periodic.reset();
+  const double walled = compute_permeability(r).k;
+  std::printf("[ pressure ] plane channel, y wrapping: k / k_body_force - 1 = %+.2e; y walled: %+.3f\n", wrapped.k / k_periodic - 1,
+              walled / k_periodic - 1);
+  EXPECT_NEAR(wrapped.k, k_periodic, 3e-6 * k_periodic);
+  EXPECT_LT(walled, 0.3 * k_periodic);
+}
+
 TEST(PressureBoundary, RefusesMirrorAndNeedsTwoLayers) {
   PermeabilityRequest r = duct_request(4, 1);
   r.boundary = Boundary::pressure;

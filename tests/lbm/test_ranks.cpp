@@ -146,6 +146,20 @@ TEST(Ranks, DemLikeCellEqualsOneRankAlongEveryAxis) {
       expect_same_as_one_rank(c, what.c_str());
       EXPECT_TRUE(c.ranks.converged) << what;
     }
+  // a sheared specimen's set-ups: pressure faces with both lateral axes wrapping, and a body force
+  // with one lateral axis walled (the platens)
+  for (const lbm::Boundary bc : {lbm::Boundary::pressure, lbm::Boundary::periodic}) {
+    lbm::PermeabilityRequest r;
+    r.n = image.grid.n;
+    r.solid = image.data;
+    r.dx = image.grid.dx;
+    r.axis = bc == lbm::Boundary::pressure ? 1 : 0;
+    r.boundary = bc;
+    r.lateral_periodic = bc == lbm::Boundary::pressure ? std::array<bool, 2>{true, true} : std::array<bool, 2>{false, true};
+    r.tolerance = 1e-7;
+    expect_same_as_one_rank(solve_both_ways(r), bc == lbm::Boundary::pressure ? "DEM-like cell, y, pressure, x and z wrapping"
+                                                                                : "DEM-like cell, x, body force, y walled");
+  }
 }
 
 // Isolated pores in every slab and a channel that crosses the slab faces: the decomposed
