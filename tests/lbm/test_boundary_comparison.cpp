@@ -7,24 +7,12 @@
 #include <gtest/gtest.h>
 
 #include "lbm/permeability.hpp"
-#include "voxel/generators.hpp"
-#include "voxel/voxelize.hpp"
+#include "dem_like_cell.hpp"
 
 using namespace shearperm;
 
 TEST(BoundaryComparison, PressureAgainstPeriodicAndMirroredOnDemLikeCell) {
-  const voxel::Box cell{{0, 0, 0}, {2e-3, 2e-3, 2e-3}};
-  voxel::DenseRandomSpec spec;
-  spec.cell = cell;
-  spec.seed = 2;
-  spec.d50 = 0.5e-3;  // 4 grains across, 10 voxels per grain at 0.05 mm: a small but DEM-like cell
-  voxel::VoxelizeSpec vs;
-  vs.box = cell;
-  vs.dx = 5e-5;
-  vs.method = voxel::VoxelMethod::raster;
-  vs.periodic = {true, true, true};
-  vs.cell = cell;
-  const voxel::Image image = voxel::voxelize(voxel::dense_random_packing(spec).spheres, vs);
+  const voxel::Image image = test::dem_like_cell();  // 4 grains across, 10 voxels per grain at 0.05 mm
 
   lbm::PermeabilityRequest r;
   r.n = image.grid.n;

@@ -12,8 +12,7 @@
 
 #include "lbm/mpi_communicator.hpp"
 #include "lbm/permeability.hpp"
-#include "voxel/generators.hpp"
-#include "voxel/voxelize.hpp"
+#include "dem_like_cell.hpp"
 
 using namespace shearperm;
 
@@ -120,18 +119,7 @@ TEST(Ranks, SphereArrayEqualsOneRankAndZickHomsy) {
 // A DEM-like cell (dense random packing of four grains across, 0.05 mm voxels) along each axis, both
 // boundary conditions: the same k, steps and percolating pores as one rank.
 TEST(Ranks, DemLikeCellEqualsOneRankAlongEveryAxis) {
-  const voxel::Box cell{{0, 0, 0}, {2e-3, 2e-3, 2e-3}};
-  voxel::DenseRandomSpec spec;
-  spec.cell = cell;
-  spec.seed = 2;
-  spec.d50 = 0.5e-3;
-  voxel::VoxelizeSpec vs;
-  vs.box = cell;
-  vs.dx = 5e-5;
-  vs.method = voxel::VoxelMethod::raster;
-  vs.periodic = {true, true, true};
-  vs.cell = cell;
-  const voxel::Image image = voxel::voxelize(voxel::dense_random_packing(spec).spheres, vs);
+  const voxel::Image image = test::dem_like_cell();  // 4 grains across, 10 voxels per grain at 0.05 mm
   for (int axis = 0; axis < 3; ++axis)
     for (const lbm::Boundary bc : {lbm::Boundary::pressure, lbm::Boundary::periodic}) {
       lbm::PermeabilityRequest r;
