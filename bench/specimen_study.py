@@ -17,7 +17,8 @@ From one campaign seed (its shear run and its Kozeny-Carman fit) at one strain:
      arithmetic, geometric and harmonic means;
   4. the layer models: the porosity of slabs one D50 thick (from the image) through the seed's
      Kozeny-Carman fit, in series across the slabs (k_y) and in parallel along them (k_x); the
-     same with the cell rows' mean k instead of Kozeny-Carman.
+     same with the cell rows' mean k instead of Kozeny-Carman. k0 is fitted to the grid's cells
+     (the same voxel and τ as the direct solves); every solve of the study runs at one τ (--tau).
 
 Every result is a file in OUT; a killed study run again reuses them (the specimen solves resume
 from their per-rank checkpoints).
@@ -44,6 +45,9 @@ p.add_argument("--cell", type=float, default=4e-3)
 p.add_argument("--ranks", type=int, default=2)
 p.add_argument("--threads", type=int, default=1, help="OpenMP threads per rank")
 p.add_argument("--tol", type=float, default=1e-6)
+p.add_argument("--tau", type=float, default=0.6,
+               help="TRT relaxation time of the specimen solves: the pressure diffuses through the pores at c_s² k / (ν φ),"
+                    " so a small ν settles a long specimen far sooner; TRT's k does not depend on τ (checked on one cell)")
 a = p.parse_args()
 os.makedirs(a.out, exist_ok=True)
 env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1", OMP_NUM_THREADS=str(a.threads))
@@ -99,7 +103,7 @@ direct = {}
 for axis, opts in (("y", ["--bc", "pressure", "--wrap", "xz"]), ("x", ["--bc", "periodic", "--wrap", "z"])):
     ck = os.path.join(a.out, f"specimen_{axis}.ck")
     direct[axis] = run_json(mpi + [a.binary, "--quiet", "--threads", str(a.threads), "perm", image, "--axis", axis, *opts, "--tol", repr(a.tol),
-                                   "--max-steps", "400000", "--checkpoint", ck, "--checkpoint-every", "120", "--resume"],
+                                   "--tau", repr(a.tau), "--max-steps", "400000", "--checkpoint", ck, "--checkpoint-every", "120", "--resume"],
                             os.path.join(a.out, f"specimen_{axis}.json"))
     print(f"direct k_{axis} = {direct[axis]['k']:.4e} m2 ({direct[axis]['steps']} steps, converged {direct[axis]['converged']},"
           f" {direct[axis]['wall_s']:.0f} s)", file=sys.stderr)
@@ -119,10 +123,13 @@ for l in range(cells[2]):
             run_json([a.binary, "--quiet", "voxelize", snapshot, "--voxel", repr(a.voxel), "--box", cbox, "--periodic", "xz",
                       "--cell", periodic_cell, "-o", cimg], os.path.join(grid, name + "_voxelize.json"))
             for q, axis in enumerate("xyz"):
-                r = run_json([a.binary, "--quiet", "--threads", str(a.ranks * a.threads), "perm", cimg, "--axis", axis, "--tol", repr(a.tol)],
-                             os.path.join(grid, f"{name}_{axis}.json"))
+                r = run_json([a.binary, "--quiet", "--threads", str(a.ranks * a.threads), "perm", cimg, "--axis", axis, "--tol", repr(a.tol),
+                              "--tau", repr(a.tau)], os.path.join(grid, f"{name}_{axis}_tau{a.tau}.json"))
                 k_cell[l, j, i, q] = r["k"]
                 porosity_cell[l, j, i] = r["porosity"]
+# TRT's k against τ on one cell of the grid (the specimen's τ against the campaign's 1)
+tau_check = {q: run_json([a.binary, "--quiet", "perm", os.path.join(grid, "c0_0_0.mhd"), "--axis", "y", "--tol", "1e-9", "--tau", repr(t)],
+                         os.path.join(grid, f"c0_0_0_y_tau{t}.json"))["k"] for q, t in (("campaign", 1.0), ("specimen", a.tau))}
 field = os.path.join(a.out, "grid_field.json")
 with open(field, "w") as f:
     json.dump({"cells": list(cells), "cell_size": [a.cell] * 3,
@@ -138,14 +145,16 @@ slab = max(1, round(float(meta.get("d50", "1e-3")) / a.voxel))
 pores = (raw == 0).mean(axis=(0, 2))
 layer_porosity = np.array([pores[i:i + slab].mean() for i in range(0, len(pores), slab)])
 layer_weight = np.array([len(pores[i:i + slab]) for i in range(0, len(pores), slab)], float)
-kc = json.load(open(os.path.join(a.seed_dir, "kc.json")))
-
-
 def kozeny_carman(phi, k0):
     return k0 * phi ** 3 / (1 - phi) ** 2
 
 
-k_layer = {axis: kozeny_carman(layer_porosity, kc[axis]["k0"]) for axis in "xy"}
+# k0 fitted to the grid's own cells (same voxel and τ as the direct solve), least squares through
+# the origin in k as the campaign fits (upscale/kozeny_carman); the seed's campaign fit beside it
+x_kc = (porosity_cell ** 3 / (1 - porosity_cell) ** 2).ravel()
+k0_grid = {axis: float(np.sum(k_cell[..., "xyz".index(axis)].ravel() * x_kc) / np.sum(x_kc ** 2)) for axis in "xy"}
+kc = json.load(open(os.path.join(a.seed_dir, "kc.json")))
+k_layer = {axis: kozeny_carman(layer_porosity, k0_grid[axis]) for axis in "xy"}
 series_y = layer_weight.sum() / np.sum(layer_weight / k_layer["y"])
 parallel_x = float(np.sum(layer_weight * k_layer["x"]) / layer_weight.sum())
 row_k = {axis: k_cell[:, :, :, "xyz".index(axis)].mean(axis=(0, 2)) for axis in "xy"}  # per cell row
@@ -161,7 +170,8 @@ for axis, layer, rowmodel, label in (("y", series_y, rows_series_y, "series"), (
 summary = {"strain": float(meta["strain"]), "box": [lo[0], lo[1], lo[2], lo[0] + size[0], lo[1] + size[1], lo[2] + size[2]],
            "cells": cells, "voxel": a.voxel, "ranks": a.ranks, "porosity": float((raw == 0).mean()),
            "direct": {axis: {k: direct[axis][k] for k in ("k", "steps", "converged", "fluid_nodes", "wall_s", "mflups", "ranks")} for axis in "xy"},
-           "kc_k0": {axis: kc[axis]["k0"] for axis in "xy"}, "rows": rows}
+           "kc_k0_grid": k0_grid, "kc_k0_campaign": {axis: kc[axis]["k0"] for axis in "xy"}, "rows": rows, "tau": a.tau,
+           "tau_check": {"cell": "c0_0_0", "axis": "y", "k_tau_1": tau_check["campaign"], "k_tau_specimen": tau_check["specimen"]}}
 with open(os.path.join(a.out, "specimen_summary.json"), "w") as f:
     json.dump(summary, f, indent=1)
 
@@ -177,4 +187,5 @@ for r in rows:
           f" {cellfmt(r['harmonic'])} | {cellfmt(model)} | {cellfmt(rowm)} |")
 print(f"\n(in parentheses: over the direct LBM) specimen porosity {summary['porosity']:.4f}; strain {summary['strain']:.3f};"
       f" direct solves over {a.ranks} ranks: y {direct['y']['steps']} steps {direct['y']['wall_s']:.0f} s,"
-      f" x {direct['x']['steps']} steps {direct['x']['wall_s']:.0f} s")
+      f" x {direct['x']['steps']} steps {direct['x']['wall_s']:.0f} s at τ = {a.tau}; one cell's k at τ = {a.tau} over τ = 1:"
+      f" {tau_check['specimen'] / tau_check['campaign'] - 1:+.1e}")
