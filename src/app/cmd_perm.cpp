@@ -107,7 +107,7 @@ Subcommand add_perm(CLI::App& root, const GlobalOptions& global) {
   CLI::App* cmd = root.add_subcommand("perm", "lattice Boltzmann (D3Q19) permeability of a binary image along one axis");
   cmd->add_option("image", opt->image, "binary image IMG.mhd (0 pore, 255 solid)")->required();
   cmd->add_option("--axis", opt->axis, "flow axis")->capture_default_str()->check(CLI::IsMember({"x", "y", "z"}));
-  cmd->add_option("--collision", opt->collision, "bgk (the paper's) or trt (tau-independent k)")->capture_default_str()->check(CLI::IsMember({"bgk", "trt"}));
+  cmd->add_option("--collision", opt->collision, "bgk (the paper's) or trt (k nearly independent of tau)")->capture_default_str()->check(CLI::IsMember({"bgk", "trt"}));
   cmd->add_option("--tau", r.tau, "relaxation time (viscosity (tau - 1/2)/3)")->capture_default_str();
   cmd->add_option("--magic", r.magic, "TRT magic parameter Λ")->capture_default_str();
   cmd->add_option("--bc", opt->bc, "pressure: fixed pressure on the two faces normal to the axis, no-slip on the others (the paper's); periodic: body force, fully periodic")->capture_default_str()->check(CLI::IsMember({"pressure", "periodic"}));
