@@ -17,6 +17,7 @@ namespace shearperm::lbm {
 __extension__ typedef __int128 Int128;  // GCC and Clang on 64-bit targets
 __extension__ typedef unsigned __int128 UInt128;
 
+/// Finite terms only: a non-finite one has no fixed-point value (callers test for it first).
 class ExactSum {
  public:
   static constexpr int kFractionBits = 90;

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <limits>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -312,7 +313,10 @@ std::string agreed_checkpoint(const FlowSettings& s, Communicator& comm) {
   }
   comm.broadcast(agreed);
   if (agreed[0] < 0) return "";
-  return steps[0] == agreed[0] ? files[0] : files[1];
+  // a rank whose newer file no other rank reached drops it, so that its next save keeps the agreed
+  // step as the previous generation (else a second kill could leave no step common to all)
+  if (steps[0] != agreed[0]) std::filesystem::rename(files[1], files[0]);
+  return files[0];
 }
 
 template <class T>
@@ -543,15 +547,20 @@ FlowField solve_flow_stored_as(const FluidDomain& d, const FlowSettings& s) {
     step_once(d, s, table, out.steps, record, h, refs, halo, out);
     if (!record) continue;
     ExactSum sum[3];
-    double extremes[3] = {0, -1e300, -1e300};  // max speed, max ρ, -min ρ
+    double extremes[4] = {0, -1e300, -1e300, 0};  // max speed, max ρ, -min ρ, any non-finite value (1)
     for (std::size_t n = 0; n < d.updated; ++n) {
+      const double speed = std::sqrt(out.ux[n] * out.ux[n] + out.uy[n] * out.uy[n] + out.uz[n] * out.uz[n]);
+      if (!std::isfinite(speed) || !std::isfinite(out.rho[n])) {
+        extremes[3] = 1;  // std::max drops NaN, and the fixed-point sum cannot hold it
+        continue;
+      }
       sum[0].add(out.ux[n]), sum[1].add(out.uy[n]), sum[2].add(out.uz[n]);
-      extremes[0] = std::max(extremes[0], std::sqrt(out.ux[n] * out.ux[n] + out.uy[n] * out.uy[n] + out.uz[n] * out.uz[n]));
+      extremes[0] = std::max(extremes[0], speed);
       extremes[1] = std::max(extremes[1], out.rho[n]), extremes[2] = std::max(extremes[2], -out.rho[n]);
     }
     sum_over_ranks(sum, comm);
     comm.max(extremes);
-    const double vmax = extremes[0];
+    const double vmax = extremes[3] > 0 ? std::numeric_limits<double>::quiet_NaN() : extremes[0];
     check_stability(vmax, -extremes[2], extremes[1], out.steps);
     for (int c = 0; c < 3; ++c) out.superficial[c] = sum[c].value() / static_cast<double>(d.voxels());
     out.max_speed = vmax;

@@ -13,14 +13,15 @@
 namespace shearperm::lbm {
 namespace {
 
-void validate(const PermeabilityRequest& r) {
+/// `whole`: the whole image's dimensions (a rank's request holds only its slab).
+void validate(const PermeabilityRequest& r, const std::array<std::int64_t, 3>& whole) {
   const std::int64_t voxels = r.n[0] * r.n[1] * r.n[2];
   if (voxels <= 0 || static_cast<std::int64_t>(r.solid.size()) != voxels) throw std::invalid_argument("the image is empty");
   if (r.axis < 0 || r.axis > 2) throw std::invalid_argument("--axis must be x, y or z");
   if (!(r.tau > 0.5)) throw std::invalid_argument("--tau must exceed 0.5 (viscosity (tau - 1/2)/3 must be positive)");
   if (!(r.gradient > 0)) throw std::invalid_argument("--gradient must be positive");
   if (r.mirror && r.boundary == Boundary::pressure) throw std::invalid_argument("--mirror needs --bc periodic");
-  if (r.boundary == Boundary::pressure && r.n[r.axis] < 2) throw std::invalid_argument("--bc pressure needs at least 2 voxels along --axis");
+  if (r.boundary == Boundary::pressure && whole[r.axis] < 2) throw std::invalid_argument("--bc pressure needs at least 2 voxels along --axis");
   if (r.max_steps <= 0 || r.check_every <= 0) throw std::invalid_argument("--max-steps must be positive");
   if (!(r.tolerance > 0)) throw std::invalid_argument("--tol must be positive");
 }
@@ -101,7 +102,7 @@ PermeabilityResult compute_permeability(const PermeabilityRequest& r) {
 
 PermeabilityResult compute_permeability(const PermeabilityRequest& r, const Slab& slab, Communicator& comm) {
   const auto start = std::chrono::steady_clock::now();
-  validate(r);
+  validate(r, slab.whole);
   if (comm.distributed() && (r.mirror || slab.axis != r.axis))
     throw std::invalid_argument("a run over several ranks splits the image along the flow axis and cannot --mirror");
   if (r.n != slab.owned_dimensions()) throw std::invalid_argument("the image part differs from its slab's layers");

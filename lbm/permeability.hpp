@@ -79,8 +79,8 @@ PermeabilityResult compute_permeability(const PermeabilityRequest& request);
 /// The same over the ranks of `comm`, each holding the layers of `slab` (request.n is
 /// slab.owned_dimensions(), request.solid those layers; the slab axis is the flow axis); collective.
 /// Every rank returns the whole image's numbers, which equal the one-rank run's but for the order
-/// of the global sums; voxel_of_node, the flow fields and the node dissipations are the rank's own
-/// nodes. Throws as above, and std::invalid_argument for --mirror over several ranks or a slab that
+/// of the global sums; voxel_of_node (local voxel indices) and the flow fields are the rank's nodes,
+/// its own first and then its halo copies; the node dissipations its own nodes only. Throws as above, and std::invalid_argument for --mirror over several ranks or a slab that
 /// disagrees with the request.
 PermeabilityResult compute_permeability(const PermeabilityRequest& request, const Slab& slab, Communicator& comm);
 
