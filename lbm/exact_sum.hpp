@@ -30,34 +30,31 @@ class ExactSum {
   Int128 acc_ = 0;
 };
 
+namespace detail {
+inline void push_halves(std::vector<std::int64_t>& out, UInt128 v) {
+  out.push_back(static_cast<std::int64_t>(static_cast<std::uint64_t>(v >> 64)));
+  out.push_back(static_cast<std::int64_t>(static_cast<std::uint64_t>(v)));
+}
+inline UInt128 from_halves(std::int64_t high, std::int64_t low) {
+  return (static_cast<UInt128>(static_cast<std::uint64_t>(high)) << 64) | static_cast<std::uint64_t>(low);
+}
+}  // namespace detail
+
 /// Every rank's sums added (in place, on every rank); collective. The 128-bit integers travel as
-/// two 64-bit halves and are added at rank 0.
+/// two 64-bit halves and are added at rank 0 (modular, exact while the true sum fits).
 inline void sum_over_ranks(std::span<ExactSum> sums, Communicator& comm) {
   if (!comm.distributed()) return;
   std::vector<std::int64_t> halves;
-  for (const ExactSum& s : sums) {
-    const auto u = static_cast<UInt128>(s.raw());
-    halves.push_back(static_cast<std::int64_t>(static_cast<std::uint64_t>(u >> 64)));
-    halves.push_back(static_cast<std::int64_t>(static_cast<std::uint64_t>(u)));
-  }
+  for (const ExactSum& s : sums) detail::push_halves(halves, static_cast<UInt128>(s.raw()));
   std::vector<std::int64_t> all = comm.gather_at_root(halves);
   if (comm.rank() == 0) {
     std::vector<UInt128> total(sums.size(), 0);
-    for (std::size_t i = 0; i < all.size(); i += 2) {
-      const UInt128 v = (static_cast<UInt128>(static_cast<std::uint64_t>(all[i])) << 64) | static_cast<std::uint64_t>(all[i + 1]);
-      total[(i / 2) % sums.size()] += v;  // modular: exact while the true sum fits
-    }
+    for (std::size_t i = 0; i < all.size(); i += 2) total[(i / 2) % sums.size()] += detail::from_halves(all[i], all[i + 1]);
     all.clear();
-    for (UInt128 t : total) {
-      all.push_back(static_cast<std::int64_t>(static_cast<std::uint64_t>(t >> 64)));
-      all.push_back(static_cast<std::int64_t>(static_cast<std::uint64_t>(t)));
-    }
+    for (UInt128 t : total) detail::push_halves(all, t);
   }
   comm.broadcast(all);
-  for (std::size_t i = 0; i < sums.size(); ++i) {
-    const UInt128 v = (static_cast<UInt128>(static_cast<std::uint64_t>(all[2 * i])) << 64) | static_cast<std::uint64_t>(all[2 * i + 1]);
-    sums[i].set_raw(static_cast<Int128>(v));
-  }
+  for (std::size_t i = 0; i < sums.size(); ++i) sums[i].set_raw(static_cast<Int128>(detail::from_halves(all[2 * i], all[2 * i + 1])));
 }
 
 }  // namespace shearperm::lbm

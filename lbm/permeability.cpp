@@ -94,10 +94,8 @@ std::uint64_t permeability_memory_bytes(const PermeabilityRequest& r) {
 }
 
 PermeabilityResult compute_permeability(const PermeabilityRequest& r) {
-  Slab whole;
-  whole.axis = r.axis, whole.whole = r.n, whole.last = r.n[r.axis >= 0 && r.axis < 3 ? r.axis : 0];
   SerialCommunicator serial;
-  return compute_permeability(r, whole, serial);
+  return compute_permeability(r, Slab::whole_image(r.n, r.axis >= 0 && r.axis < 3 ? r.axis : 0), serial);
 }
 
 PermeabilityResult compute_permeability(const PermeabilityRequest& r, const Slab& slab, Communicator& comm) {

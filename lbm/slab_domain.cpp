@@ -35,6 +35,17 @@ std::vector<std::int64_t> balanced_slabs(const std::vector<std::int64_t>& per_la
   return bounds;
 }
 
+std::vector<std::int64_t> pores_per_layer(const std::array<std::int64_t, 3>& n, const std::vector<std::uint8_t>& mask, int axis) {
+  std::vector<std::int64_t> count(static_cast<std::size_t>(n[axis]), 0);
+  for (std::int64_t k = 0; k < n[2]; ++k)
+    for (std::int64_t j = 0; j < n[1]; ++j)
+      for (std::int64_t i = 0; i < n[0]; ++i) {
+        const std::int64_t x[3] = {i, j, k};
+        count[static_cast<std::size_t>(x[axis])] += mask[static_cast<std::size_t>(i + n[0] * (j + n[1] * k))] == 0;
+      }
+  return count;
+}
+
 namespace {
 
 /// The global voxel index of a local node (wrapped along the slab axis), which both ranks of a
@@ -46,7 +57,7 @@ std::int64_t global_voxel(const FluidDomain& d, std::size_t node) {
   return x[0] + d.whole[0] * (x[1] + d.whole[1] * x[2]);
 }
 
-/// `d` with its nodes in the order `order` (new -> old); open links of nodes left out are dropped.
+/// `d` with its nodes in the order `order` (new -> old), upstream entries and open links renumbered.
 FluidDomain reordered(const FluidDomain& d, const std::vector<std::int32_t>& order) {
   const std::size_t N = d.nodes();
   std::vector<std::int32_t> new_of_old(N, -1);
@@ -62,6 +73,8 @@ FluidDomain reordered(const FluidDomain& d, const std::vector<std::int32_t>& ord
       r.upstream[q * order.size() + i] = up >= 0 ? new_of_old[static_cast<std::size_t>(up)] : -1;
     }
   }
+  for (OpenLink& l : r.open_links)
+    l.node = new_of_old[static_cast<std::size_t>(l.node)], l.reference = new_of_old[static_cast<std::size_t>(l.reference)];
   return r;
 }
 
@@ -106,16 +119,9 @@ FluidDomain build_slab_domain(const Slab& slab, const std::vector<std::uint8_t>&
   std::vector<std::int32_t> order = interior;
   order.insert(order.end(), boundary.begin(), boundary.end());
   order.insert(order.end(), halo.begin(), halo.end());
-  std::vector<OpenLink> links;
+  // open links through a halo layer's outer face are not pressure faces: only the owned nodes keep theirs
+  std::erase_if(d.open_links, [&](const OpenLink& l) { return is_halo(static_cast<std::size_t>(l.node)); });
   FluidDomain r = reordered(d, order);
-  {
-    std::vector<std::int32_t> new_of_old(N, -1);
-    for (std::size_t i = 0; i < order.size(); ++i) new_of_old[static_cast<std::size_t>(order[i])] = static_cast<std::int32_t>(i);
-    for (const OpenLink& l : d.open_links)
-      if (!is_halo(static_cast<std::size_t>(l.node)))
-        links.push_back(OpenLink{new_of_old[static_cast<std::size_t>(l.node)], new_of_old[static_cast<std::size_t>(l.reference)], l.q, l.side});
-  }
-  r.open_links = links;
   r.interior = interior.size();
   r.updated = interior.size() + boundary.size();
 

@@ -19,6 +19,12 @@ struct Slab {
   std::int64_t first = 0, last = 0;
   int rank = 0, ranks = 1;
   bool wraps = false;  // the domain is periodic along `axis` (the first and last slabs are neighbours)
+  /// The whole image as one rank's slab along `axis`.
+  static Slab whole_image(const std::array<std::int64_t, 3>& n, int axis) {
+    Slab s;
+    s.axis = axis, s.whole = n, s.last = n[axis];
+    return s;
+  }
   std::int64_t layers() const { return last - first; }
   bool has_halo_below() const { return ranks > 1 && (first > 0 || wraps); }
   bool has_halo_above() const { return ranks > 1 && (last < whole[axis] || wraps); }
@@ -37,6 +43,10 @@ struct Slab {
 /// Throws std::invalid_argument when there are fewer layers than ranks or a slab would hold no
 /// fluid voxel.
 std::vector<std::int64_t> balanced_slabs(const std::vector<std::int64_t>& per_layer, int ranks);
+
+/// The pore (zero) voxels of each layer along `axis` of an x-fastest image of dimensions `n`:
+/// balanced_slabs' input.
+std::vector<std::int64_t> pores_per_layer(const std::array<std::int64_t, 3>& n, const std::vector<std::uint8_t>& mask, int axis);
 
 /// Rank `slab.rank`'s lattice from `mask` (non-zero = solid, x fastest): the owned layers with,
 /// where Slab::has_halo_below / has_halo_above, one layer of the neighbour's mask before / after

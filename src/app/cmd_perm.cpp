@@ -33,7 +33,7 @@ PermImage read_part(const std::string& path, int axis, lbm::Communicator& world)
   PermImage part;
   if (!world.distributed()) {
     part.image = voxel::read_metaimage(path);
-    part.slab.axis = axis, part.slab.whole = part.image.grid.n, part.slab.last = part.image.grid.n[axis];
+    part.slab = lbm::Slab::whole_image(part.image.grid.n, axis);
     return part;
   }
   const voxel::MetaImageFile file = voxel::read_metaimage_header(path);
@@ -45,14 +45,7 @@ PermImage read_part(const std::string& path, int axis, lbm::Communicator& world)
   {
     const std::int64_t first = layers * me / R, last = layers * (me + 1) / R;
     const voxel::Image share = voxel::read_metaimage_layers(path, axis, first, last);
-    std::array<std::int64_t, 3> n = share.grid.n;
-    pores_per_layer.assign(static_cast<std::size_t>(last - first), 0);
-    for (std::int64_t k = 0; k < n[2]; ++k)
-      for (std::int64_t j = 0; j < n[1]; ++j)
-        for (std::int64_t i = 0; i < n[0]; ++i) {
-          const std::int64_t x[3] = {i, j, k};
-          pores_per_layer[static_cast<std::size_t>(x[axis])] += share.data[static_cast<std::size_t>(i + n[0] * (j + n[1] * k))] == voxel::kPore;
-        }
+    pores_per_layer = lbm::pores_per_layer(share.grid.n, share.data, axis);
   }
   pores_per_layer = world.gather_at_root(pores_per_layer);
   world.broadcast(pores_per_layer);

@@ -42,14 +42,7 @@ Compared solve_both_ways(const lbm::PermeabilityRequest& whole) {
   lbm::Communicator& world = *g_world;
   const std::array<std::int64_t, 3> n = whole.n;
   const int a = whole.axis;
-  std::vector<std::int64_t> per_layer(static_cast<std::size_t>(n[a]), 0);
-  for (std::int64_t k = 0; k < n[2]; ++k)
-    for (std::int64_t j = 0; j < n[1]; ++j)
-      for (std::int64_t i = 0; i < n[0]; ++i) {
-        const std::int64_t x[3] = {i, j, k};
-        per_layer[static_cast<std::size_t>(x[a])] += whole.solid[static_cast<std::size_t>(i + n[0] * (j + n[1] * k))] == 0;
-      }
-  const std::vector<std::int64_t> bounds = lbm::balanced_slabs(per_layer, world.size());
+  const std::vector<std::int64_t> bounds = lbm::balanced_slabs(lbm::pores_per_layer(n, whole.solid, a), world.size());
   lbm::Slab slab;
   slab.axis = a, slab.whole = n, slab.rank = world.rank(), slab.ranks = world.size();
   slab.first = bounds[static_cast<std::size_t>(slab.rank)], slab.last = bounds[static_cast<std::size_t>(slab.rank) + 1];

@@ -79,9 +79,7 @@ TEST(SlabDomain, NeighboursTradeTheSameLinks) {
 TEST(SlabDomain, OneRankIsTheWholeImage) {
   const std::array<std::int64_t, 3> n{6, 5, 8};
   const std::vector<std::uint8_t> m = holes(n);
-  Slab s;
-  s.axis = 0, s.whole = n, s.last = n[0];
-  const FluidDomain slab = build_slab_domain(s, m, {false, true, true}, 0);
+  const FluidDomain slab = build_slab_domain(Slab::whole_image(n, 0), m, {false, true, true}, 0);
   const FluidDomain whole = build_fluid_domain(n, m, {false, true, true}, 0);
   EXPECT_EQ(slab.upstream, whole.upstream);
   EXPECT_EQ(slab.voxel_of_node, whole.voxel_of_node);
