@@ -1,13 +1,19 @@
 #pragma once
-// What the flow solver needs from the ranks of a domain-decomposed run, and nothing more: global
-// sums and maxima, gathers of small integer lists at rank 0 and their broadcast, and the
-// point-to-point exchange of halo populations (started, then waited for, so that the interior
-// update runs in between). The LBM itself stays free of MPI: `lbm/mpi_communicator.hpp` implements
-// this with MPI (optional at build time); `SerialCommunicator` is the one-rank case.
+// What the flow solver needs from the ranks of a domain-decomposed run: global sums and maxima,
+// gathers of small integer lists at rank 0 and their broadcast, and the point-to-point exchange of
+// halo populations (started, then waited for, so that the interior update runs in between); and
+// what the campaign's job farm needs (pipeline/job_farm.hpp): text messages between two ranks,
+// waited for politely (a rank with nothing to do sleeps between polls instead of spinning on a core
+// that another rank's work needs). The LBM itself stays free of MPI: `lbm/mpi_communicator.hpp`
+// implements this with MPI (optional at build time); `SerialCommunicator` is the one-rank case.
+#include <chrono>
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <stdexcept>
+#include <string>
+#include <thread>
 #include <vector>
 
 namespace shearperm::lbm {
@@ -22,6 +28,15 @@ struct Transfer {
   void* recv = nullptr;
   std::size_t recv_bytes = 0;
 };
+
+/// A text message and the rank that sent it.
+struct TextMessage {
+  int source = 0;
+  std::string text;
+};
+
+/// poll_text / receive_text from whichever rank sent first.
+inline constexpr int kAnyRank = -1;
 
 class Communicator {
  public:
@@ -40,6 +55,19 @@ class Communicator {
   virtual void start(std::span<const Transfer> transfers) = 0;
   /// Waits until every transfer of the last start() has completed.
   virtual void wait() = 0;
+  /// Sends `text` to rank `peer`; returns once it is on its way (sleeping between polls meanwhile).
+  virtual void send_text(int peer, const std::string& text) = 0;
+  /// The first text message waiting from `source` (kAnyRank: from any rank), or none; never blocks.
+  /// Messages between two ranks arrive in the order they were sent.
+  virtual std::optional<TextMessage> poll_text(int source) = 0;
+  /// Waits for a message from `source`, sleeping a millisecond between polls once the first
+  /// hundred have found nothing.
+  TextMessage receive_text(int source) {
+    for (int polls = 0;; ++polls) {
+      if (std::optional<TextMessage> m = poll_text(source)) return std::move(*m);
+      if (polls > 100) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+  }
   void min(std::span<double> values) {
     for (double& v : values) v = -v;
     max(values);
@@ -61,6 +89,8 @@ class SerialCommunicator final : public Communicator {
     if (!transfers.empty()) throw std::logic_error("a one-rank run has no halo to exchange");
   }
   void wait() override {}
+  void send_text(int, const std::string&) override { throw std::logic_error("a one-rank run has nobody to send to"); }
+  std::optional<TextMessage> poll_text(int) override { throw std::logic_error("a one-rank run has nobody to hear from"); }
 };
 
 }  // namespace shearperm::lbm

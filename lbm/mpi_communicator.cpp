@@ -13,6 +13,8 @@ namespace shearperm::lbm {
 namespace {
 
 class MpiCommunicator final : public Communicator {
+  static constexpr int kTextTag = 30000;  // apart from the halo trades' tags (small integers); MPI allows at least 32767
+
  public:
   explicit MpiCommunicator(MPI_Comm comm) : comm_(comm) {
     MPI_Comm_rank(comm_, &rank_);
@@ -57,6 +59,26 @@ class MpiCommunicator final : public Communicator {
   void wait() override {
     MPI_Waitall(static_cast<int>(requests_.size()), requests_.data(), MPI_STATUSES_IGNORE);
     requests_.clear();
+  }
+  void send_text(int peer, const std::string& text) override {
+    MPI_Request q;
+    MPI_Isend(text.data(), static_cast<int>(text.size()), MPI_CHAR, peer, kTextTag, comm_, &q);
+    for (int polls = 0, done = 0;; ++polls) {  // a large message waits for its receiver: sleep, do not spin
+      MPI_Test(&q, &done, MPI_STATUS_IGNORE);
+      if (done) return;
+      if (polls > 100) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+  }
+  std::optional<TextMessage> poll_text(int source) override {
+    int waiting = 0;
+    MPI_Status status;
+    MPI_Iprobe(source == kAnyRank ? MPI_ANY_SOURCE : source, kTextTag, comm_, &waiting, &status);
+    if (!waiting) return std::nullopt;
+    int count = 0;
+    MPI_Get_count(&status, MPI_CHAR, &count);
+    TextMessage m{status.MPI_SOURCE, std::string(static_cast<std::size_t>(count), '\0')};
+    MPI_Recv(m.text.data(), count, MPI_CHAR, status.MPI_SOURCE, kTextTag, comm_, MPI_STATUS_IGNORE);
+    return m;
   }
 
  private:

@@ -98,6 +98,16 @@ PermeabilityResult compute_permeability(const PermeabilityRequest& r) {
   return compute_permeability(r, Slab::whole_image(r.n, r.axis >= 0 && r.axis < 3 ? r.axis : 0), serial);
 }
 
+PermeabilityResult compute_permeability_over_ranks(const PermeabilityRequest& whole, Communicator& comm) {
+  if (!comm.distributed()) return compute_permeability(whole);
+  validate(whole, whole.n);
+  const Slab slab = balanced_slab(whole.n, whole.solid, whole.axis, comm.rank(), comm.size());
+  PermeabilityRequest part = whole;
+  part.n = slab.owned_dimensions();
+  part.solid = slab_layers(slab, whole.solid);
+  return compute_permeability(part, slab, comm);
+}
+
 PermeabilityResult compute_permeability(const PermeabilityRequest& r, const Slab& slab, Communicator& comm) {
   const auto start = std::chrono::steady_clock::now();
   validate(r, slab.whole);

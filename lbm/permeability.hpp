@@ -84,6 +84,12 @@ PermeabilityResult compute_permeability(const PermeabilityRequest& request);
 /// disagrees with the request.
 PermeabilityResult compute_permeability(const PermeabilityRequest& request, const Slab& slab, Communicator& comm);
 
+/// `whole` solved over the ranks of `comm` when every rank holds the whole image (a campaign's
+/// block or specimen): each rank keeps its balanced_slab along the flow axis; collective. Every rank
+/// returns the one-rank run's numbers (the global sums are order-free: exact_sum.hpp). Throws as
+/// above, and std::invalid_argument when there are fewer layers than ranks or a slab has no pore.
+PermeabilityResult compute_permeability_over_ranks(const PermeabilityRequest& whole, Communicator& comm);
+
 /// Peak memory compute_permeability will take for `request` (bytes), counted from the image before
 /// anything large is allocated: per voxel of the simulated domain, the image its caller read, the
 /// request's copy, the percolating mask and the simulated mask (1 byte each) and, while the lattice is built, the voxel ->

@@ -46,6 +46,27 @@ std::vector<std::int64_t> pores_per_layer(const std::array<std::int64_t, 3>& n, 
   return count;
 }
 
+Slab balanced_slab(const std::array<std::int64_t, 3>& n, const std::vector<std::uint8_t>& mask, int axis, int rank, int ranks) {
+  const std::vector<std::int64_t> bounds = balanced_slabs(pores_per_layer(n, mask, axis), ranks);
+  Slab s;
+  s.axis = axis, s.whole = n, s.rank = rank, s.ranks = ranks;
+  s.first = bounds[static_cast<std::size_t>(rank)], s.last = bounds[static_cast<std::size_t>(rank) + 1];
+  return s;
+}
+
+std::vector<std::uint8_t> slab_layers(const Slab& slab, const std::vector<std::uint8_t>& mask) {
+  const std::array<std::int64_t, 3>& n = slab.whole;
+  std::vector<std::uint8_t> out;
+  out.reserve(static_cast<std::size_t>(n[0] * n[1] * n[2] / n[slab.axis] * slab.layers()));
+  for (std::int64_t k = 0; k < n[2]; ++k)
+    for (std::int64_t j = 0; j < n[1]; ++j)
+      for (std::int64_t i = 0; i < n[0]; ++i) {
+        const std::int64_t x[3] = {i, j, k};
+        if (x[slab.axis] >= slab.first && x[slab.axis] < slab.last) out.push_back(mask[static_cast<std::size_t>(i + n[0] * (j + n[1] * k))]);
+      }
+  return out;
+}
+
 namespace {
 
 /// The global voxel index of a local node (wrapped along the slab axis), which both ranks of a

@@ -48,6 +48,13 @@ std::vector<std::int64_t> balanced_slabs(const std::vector<std::int64_t>& per_la
 /// balanced_slabs' input.
 std::vector<std::int64_t> pores_per_layer(const std::array<std::int64_t, 3>& n, const std::vector<std::uint8_t>& mask, int axis);
 
+/// Rank `rank`'s slab of `ranks` along `axis` of an image of `n` voxels whose mask every rank holds:
+/// the boundaries of balanced_slabs(pores_per_layer(n, mask, axis), ranks). Throws as balanced_slabs.
+Slab balanced_slab(const std::array<std::int64_t, 3>& n, const std::vector<std::uint8_t>& mask, int axis, int rank, int ranks);
+
+/// The voxels of `slab`'s layers of the whole x-fastest image `mask` (its Slab::owned_dimensions()).
+std::vector<std::uint8_t> slab_layers(const Slab& slab, const std::vector<std::uint8_t>& mask);
+
 /// Rank `slab.rank`'s lattice from `mask` (non-zero = solid, x fastest): the owned layers with,
 /// where Slab::has_halo_below / has_halo_above, one layer of the neighbour's mask before / after
 /// them. Lateral axes wrap where `periodic` says; `open_axis` (the slab axis or -1) has pressure

@@ -87,6 +87,10 @@ shearperm_script_test(cli.upscale upscale/test_upscale_cli.py unit 120)
 shearperm_script_test(upscale.checkerboard_reference upscale/checkerboard_reference.py unit 120)
 # the campaign on tests/pipeline/tiny.toml: finite headline numbers, the stage cache, resume after SIGKILL, bad input
 shearperm_script_test(cli.reproduce pipeline/test_reproduce_cli.py unit 900)
+# `mpirun -n 2 shearperm reproduce`: the farmed campaign against one process, resume after a kill, an
+# ensemble's seeds over the ranks (skipped without mpirun)
+shearperm_script_test(cli.reproduce_mpi pipeline/test_reproduce_mpi.py unit 900)
+set_tests_properties(cli.reproduce_mpi PROPERTIES SKIP_RETURN_CODE 77)
 # seed ensembles: the statistics against scipy on stored numbers, a killed two-seed ensemble resumed
 shearperm_script_test(cli.ensemble pipeline/test_ensemble.py unit 900)
 # the attribution table (bench/attribution.py): its arithmetic by hand on stored ensembles, and its place in the ensemble report

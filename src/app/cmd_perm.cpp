@@ -85,13 +85,6 @@ std::string wrap_label(const lbm::PermeabilityRequest& r) {
   return axes.empty() ? "none" : axes;
 }
 
-/// How many ranks share this machine's memory (the launcher says; 1 without one).
-int ranks_on_this_machine(const lbm::Communicator& world) {
-  if (!world.distributed()) return 1;
-  for (const char* v : {"OMPI_COMM_WORLD_LOCAL_SIZE", "MPI_LOCALNRANKS", "SLURM_NTASKS_PER_NODE"})
-    if (const char* s = std::getenv(v)) return std::max(1, std::atoi(s));
-  return world.size();
-}
 }  // namespace
 
 Subcommand add_perm(CLI::App& root, const GlobalOptions& global) {

@@ -99,12 +99,15 @@ Subcommand add_reproduce(CLI::App& root, const GlobalOptions& global) {
     r.dry_run = o->dry_run, r.code = salted_code();
     r.run_report = [&global](const std::filesystem::path& out) { make_report(out, global.quiet); };
     r.report_fingerprint = report_generator_fingerprint();
-    r.provenance = provenance(o->scene);
+    r.ranks = global.world, r.cores = global.world->distributed() ? cores_per_rank(*global.world) : 0;  // one process: every core, as before
+    const bool leader = global.world->rank() == 0;  // over several ranks only rank 0 writes OUT/'s shared files and prints
+    if (leader) r.provenance = provenance(o->scene);
     if (!o->seeds.empty()) {
       const std::vector<std::uint64_t> seeds = pipeline::parse_seeds(o->seeds);
       if (r.dry_run) throw shearperm::InputError("--dry-run with --seeds", "ask one seed's folder: shearperm reproduce SCENE -o OUT/seed_N --set packing.seed=N --dry-run");
       try {
         const nlohmann::json ensemble = pipeline::run_ensemble(r, seeds);
+        if (!leader) return;
         make_ensemble_report(o->out, global.quiet);
         emit_json(ensemble, "");
       } catch (const shearperm::RuntimeError&) {  // failed seeds: the tables of the others are written; draw them too
@@ -114,6 +117,7 @@ Subcommand add_reproduce(CLI::App& root, const GlobalOptions& global) {
       return;
     }
     const nlohmann::json result = pipeline::run_campaign(r);
+    if (!leader) return;
     if (r.dry_run && !global.quiet)
       for (const auto& s : result.at("stages")) {
         std::string why;

@@ -4,7 +4,12 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cstdlib>
 #include <iostream>
+#include <thread>
+
+#include <omp.h>
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
@@ -26,6 +31,18 @@ PackingFrame resolve_frame(const voxel::Packing& packing, const std::string& pac
   f.periodic = periodic_option.empty() ? packing.periodic : voxel::parse_periodic_axes(periodic_option, "--periodic");
   f.cell = !cell_option.empty() ? std::optional<voxel::Box>(parse_box(cell_option, "--cell")) : packing.box;
   return f;
+}
+
+int ranks_on_this_machine(const lbm::Communicator& world) {
+  if (!world.distributed()) return 1;
+  for (const char* v : {"OMPI_COMM_WORLD_LOCAL_SIZE", "MPI_LOCALNRANKS", "SLURM_NTASKS_PER_NODE"})
+    if (const char* s = std::getenv(v)) return std::max(1, std::atoi(s));
+  return world.size();
+}
+
+int cores_per_rank(const lbm::Communicator& world) {
+  const int share = std::max(1, static_cast<int>(std::max(1u, std::thread::hardware_concurrency())) / ranks_on_this_machine(world));
+  return std::min(share, omp_get_max_threads());  // --threads / OMP_NUM_THREADS cap it
 }
 
 void emit_json(const nlohmann::json& result, const std::string& out_path) {

@@ -28,6 +28,11 @@ struct GlobalOptions {
   lbm::Communicator* world = nullptr;  // the ranks of an mpirun launch, or one rank (main() sets it)
 };
 
+/// How many ranks share this machine (the launcher says; 1 without one).
+int ranks_on_this_machine(const lbm::Communicator& world);
+/// The cores each of them may use: the machine's shared evenly (at least one), at most --threads.
+int cores_per_rank(const lbm::Communicator& world);
+
 /// One subcommand: its CLI11 node and what to run when it was chosen.
 struct Subcommand {
   CLI::App* app = nullptr;

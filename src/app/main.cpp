@@ -21,8 +21,8 @@ int run_on_ranks(std::vector<shearperm::app::Subcommand>& subcommands, shearperm
   const std::string who = "shearperm: rank " + std::to_string(world.rank()) + " of " + std::to_string(world.size()) + ": ";
   for (auto& sc : subcommands) {
     if (!sc.app->parsed()) continue;
-    if (sc.app->get_name() != "perm")
-      mpi.abort_all(who + "`" + sc.app->get_name() + "` runs on one rank only; run it without mpirun (only `perm` is split over ranks)", 2);
+    if (sc.app->get_name() != "perm" && sc.app->get_name() != "reproduce")
+      mpi.abort_all(who + "`" + sc.app->get_name() + "` runs on one rank only; run it without mpirun (`perm` and `reproduce` run over ranks)", 2);
     try {
       sc.run();
     } catch (const InputError& e) {

@@ -1,7 +1,7 @@
 # shearperm_pipeline: `shearperm reproduce`, the paper's campaign as cached stages over a shear run
 # (voxel, morph, LBM, upscaling, Kozeny-Carman, headline numbers); depends on every module below it
 # (docs/architecture.md). toml++ stays in campaign_settings.cpp.
-add_library(shearperm_pipeline campaign_settings.cpp stage_graph.cpp stage_ledger.cpp job_queue.cpp campaign_progress.cpp campaign.cpp calibrate.cpp ensemble.cpp
+add_library(shearperm_pipeline campaign_settings.cpp stage_graph.cpp stage_ledger.cpp job_queue.cpp job_farm.cpp campaign_progress.cpp campaign.cpp calibrate.cpp ensemble.cpp
   headline.cpp rev.cpp
   # one file per stage (stages/registry.cpp lists them in run order)
   stages/common.cpp stages/parameters.cpp stages/plan.cpp stages/registry.cpp stages/shear.cpp stages/band.cpp stages/voxelize.cpp

@@ -1,6 +1,8 @@
 #include "pipeline/campaign.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <stdexcept>
 
 #include "core/atomic_file.hpp"
 #include "core/code_version.hpp"
@@ -95,7 +97,7 @@ struct Runner {
     const auto start = Clock::now();
     c.stopped_before = resumable;
     const JobCounts n = s.body(c);
-    c.ledger.record(name, fp, basis, true, seconds_since(start), n.run, n.reused, d.why);
+    c.ledger.record(name, fp, basis, true, seconds_since(start), n.run, n.reused, d.why, n.by_rank);
     report[name] = "run";
     c.progress.end_stage(name, true);
   }
@@ -104,6 +106,32 @@ struct Runner {
     plan.push_back({{"stage", name}, {"fingerprint", c.fingerprint.at(name)}, {"action", d.run ? "rerun" : "reuse"}, {"why", d.why}});
   }
 };
+
+/// A follower rank's campaign: each stage the leader names, run until its share of the stage's
+/// jobs is done (cached_jobs throws FollowerShareDone there), until the leader says the end.
+void follow_leader(Context& c, const std::vector<Stage>& stages) {
+  for (;;) {
+    const nlohmann::json order = nlohmann::json::parse(c.request.ranks->receive_text(0).text);
+    if (order.value("end", false)) return;
+    const std::string name = order.at("stage").get<std::string>();
+    const auto stage = std::find_if(stages.begin(), stages.end(), [&](const Stage& s) { return s.decl.name == name; });
+    if (stage == stages.end()) throw std::logic_error("the leader named no stage of this build: " + name);
+    c.order = order;
+    c.forget_cells();  // the band stage may have rewritten cells.json since
+    try {
+      stage->body(c);
+    } catch (const FollowerShareDone&) {
+      continue;
+    }
+    throw std::logic_error("stage " + name + " ended on a follower rank before its jobs");
+  }
+}
+
+/// The leader's word that the campaign is over (every follower returns).
+void release_followers(const Context& c) {
+  if (!c.over_ranks()) return;
+  for (int r = 1; r < c.request.ranks->size(); ++r) c.request.ranks->send_text(r, nlohmann::json{{"end", true}}.dump());
+}
 
 }  // namespace
 
@@ -128,11 +156,16 @@ nlohmann::json run_campaign(const CampaignRequest& request) {
   const StageGraph graph = graph_of(stages);
   if (!request.from.empty() && !graph.has(request.from)) throw InputError("unknown stage '" + request.from + "'", "give one of " + stage_list());
   if (!request.only.empty() && !graph.has(request.only)) throw InputError("unknown stage '" + request.only + "'", "give one of " + stage_list());
+  const bool follower = request.ranks != nullptr && request.ranks->rank() != 0;
   Context c(request, load_campaign_settings(request.scene, request.overrides), StageLedger(request.out, graph.to_json()), request.out / "shear",
-            !request.quiet && !request.dry_run);
+            !request.quiet && !request.dry_run && !follower);
   const std::map<std::string, StageBasis> bases =
       graph.bases(campaign_parameters(c.settings, shear_scene_text(request.scene, request.overrides)), code_hashes(request));
   for (const auto& [name, basis] : bases) c.fingerprint[name] = fingerprint_of(name, basis);
+  if (follower) {
+    follow_leader(c, stages);
+    return nlohmann::json::object();
+  }
   if (!request.dry_run) {
     fs::create_directories(request.out);
     if (!request.provenance.is_null())
@@ -143,6 +176,7 @@ nlohmann::json run_campaign(const CampaignRequest& request) {
   if (!request.from.empty()) runner.from_index = graph.index(request.from);
   const auto start = Clock::now();
   for (const Stage& s : stages) runner.run(s);
+  release_followers(c);
   if (request.dry_run) return {{"dry_run", true}, {"out", request.out.string()}, {"stages", runner.plan}};
   nlohmann::json out = fs::exists(request.out / "results.json") ? read_json(request.out / "results.json") : nlohmann::json::object();
   out["stages"] = runner.report;

@@ -21,6 +21,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "lbm/communicator.hpp"
 #include "pipeline/stage_graph.hpp"
 
 namespace shearperm::pipeline {
@@ -46,12 +47,18 @@ struct CampaignRequest {
   std::function<void(const std::filesystem::path& out)> run_report;
   std::string report_fingerprint;  // of the report generator: a changed one remakes the report
   nlohmann::json provenance;       // written to OUT/provenance.json once the request is valid (null: not)
+  /// The ranks of an mpirun launch (null or one rank: this process alone). Over several, rank 0
+  /// runs the campaign and owns OUT/'s ledger; the stages' independent jobs are farmed over every
+  /// rank (pipeline/job_farm.hpp) and the block's LBM solves split over all of them; the other
+  /// ranks run nothing else and return an empty object. OUT/ must be on a file system every rank sees.
+  lbm::Communicator* ranks = nullptr;
+  int cores = 0;  // the cores this rank may use (0: the machine's)
 };
 
 /// Each stage's basis (its inputs' fingerprints, parameter values and code hashes) for `request`.
 std::map<std::string, StageBasis> campaign_bases(const CampaignRequest& request);
 
-/// Runs the campaign; returns results.json's object with "stages" (run or skipped, per stage) added;
+/// Runs the campaign (collective over request.ranks); returns results.json's object with "stages" (run or skipped, per stage) added;
 /// with `dry_run`, {"dry_run": true, "stages": [{stage, fingerprint, action, why}]} instead. Throws
 /// InputError for an unknown stage, bad [campaign] settings, a campaign directory of an older
 /// layout, a shear run without the snapshots or cells the campaign needs.

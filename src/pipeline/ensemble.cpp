@@ -3,12 +3,14 @@
 #include <algorithm>
 #include <fstream>
 #include <map>
+#include <thread>
 
 #include <fmt/format.h>
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "core/statistics.hpp"
+#include "pipeline/job_farm.hpp"
 
 namespace shearperm::pipeline {
 
@@ -61,23 +63,50 @@ std::vector<std::uint64_t> parse_seeds(const std::string& text) {
 
 fs::path seed_dir(const fs::path& out, std::uint64_t seed) { return out / fmt::format("seed_{}", seed); }
 
+namespace {
+
+/// Seed `seed`'s campaign in OUT/seed_N/ with this rank's cores: "" when it finished, else why not.
+std::string run_seed(const CampaignRequest& request, std::uint64_t seed, std::size_t index, std::size_t count) {
+  CampaignRequest r = request;
+  r.out = seed_dir(request.out, seed);
+  r.overrides.push_back(fmt::format("packing.seed={}", seed));
+  r.ranks = nullptr;  // one seed's campaign is one rank's
+  const int rank = request.ranks ? request.ranks->rank() : 0;
+  if (!request.quiet)
+    std::fprintf(stderr, "ensemble: seed %llu (%zu of %zu) in %s%s\n", static_cast<unsigned long long>(seed), index + 1, count, r.out.c_str(),
+                 request.ranks && request.ranks->distributed() ? fmt::format(" on rank {}", rank).c_str() : "");
+  try {
+    run_campaign(r);
+    return "";
+  } catch (const std::exception& e) {  // a packing whose campaign cannot finish (e.g. its band against a platen) is an outcome: recorded, the others go on
+    if (!request.quiet) std::fprintf(stderr, "ensemble: seed %llu failed: %s\n", static_cast<unsigned long long>(seed), e.what());
+    return e.what();
+  }
+}
+
+}  // namespace
+
 nlohmann::json run_ensemble(const CampaignRequest& request, const std::vector<std::uint64_t>& seeds) {
-  fs::create_directories(request.out);
+  const bool over_ranks = request.ranks != nullptr && request.ranks->distributed();
+  if (!over_ranks || request.ranks->rank() == 0) fs::create_directories(request.out);
+  std::vector<std::string> outcome(seeds.size());  // per seed: "" finished, else the error
+  if (over_ranks) {  // the seeds farmed over the ranks, one at a time per rank with all its cores
+    std::vector<std::size_t> todo(request.ranks->rank() == 0 ? seeds.size() : 0);
+    for (std::size_t i = 0; i < todo.size(); ++i) todo[i] = i;
+    farm_jobs(*request.ranks, todo, {1, request.cores > 0 ? request.cores : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()))},
+              [&](std::size_t i) { return nlohmann::json(run_seed(request, seeds[i], i, seeds.size())); },
+              [&](std::size_t i, const nlohmann::json& error) { outcome[i] = error.get<std::string>(); });
+    if (request.ranks->rank() != 0) return nlohmann::json::object();
+  } else {
+    for (std::size_t i = 0; i < seeds.size(); ++i) outcome[i] = run_seed(request, seeds[i], i, seeds.size());
+  }
   std::vector<std::uint64_t> finished;
   nlohmann::json failed = nlohmann::json::array();
-  for (std::size_t i = 0; i < seeds.size(); ++i) {
-    CampaignRequest r = request;
-    r.out = seed_dir(request.out, seeds[i]);
-    r.overrides.push_back(fmt::format("packing.seed={}", seeds[i]));
-    if (!request.quiet) std::fprintf(stderr, "ensemble: seed %llu (%zu of %zu) in %s\n", static_cast<unsigned long long>(seeds[i]), i + 1, seeds.size(), r.out.c_str());
-    try {
-      run_campaign(r);
+  for (std::size_t i = 0; i < seeds.size(); ++i)
+    if (outcome[i].empty())
       finished.push_back(seeds[i]);
-    } catch (const std::exception& e) {  // a packing whose campaign cannot finish (e.g. its band against a platen) is an outcome: recorded, the others go on
-      failed.push_back({{"seed", seeds[i]}, {"error", e.what()}});
-      if (!request.quiet) std::fprintf(stderr, "ensemble: seed %llu failed: %s\n", static_cast<unsigned long long>(seeds[i]), e.what());
-    }
-  }
+    else
+      failed.push_back({{"seed", seeds[i]}, {"error", outcome[i]}});
   if (finished.empty()) throw RuntimeError(fmt::format("{}: no seed's campaign finished (the first: {})", request.out.string(), failed[0].at("error").get<std::string>()));
   nlohmann::json ensemble = write_ensemble(request.out, finished, failed);
   if (!failed.empty())

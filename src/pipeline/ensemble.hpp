@@ -27,7 +27,9 @@ std::filesystem::path seed_dir(const std::filesystem::path& out, std::uint64_t s
 /// finished seeds whole and resumes the one it stopped in. A seed whose campaign fails (e.g. its band
 /// too close to a platen for the cells) is recorded in ensemble.json "failed" and the others go on;
 /// the tables are then written from the finished seeds and RuntimeError names the failed ones.
-/// Returns ensemble.json's object.
+/// Over the ranks of request.ranks the seeds are farmed (job_farm.hpp), each rank running one
+/// seed's whole campaign at a time with its cores; rank 0 writes the tables and the others return an
+/// empty object. Returns ensemble.json's object.
 nlohmann::json run_ensemble(const CampaignRequest& request, const std::vector<std::uint64_t>& seeds);
 
 /// OUT/ensemble.json and OUT/ensemble.csv from OUT/seed_N/results.json: per numeric headline row,

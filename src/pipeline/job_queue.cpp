@@ -12,8 +12,8 @@
 namespace shearperm::pipeline {
 
 void run_jobs(std::size_t count, int workers, const std::function<void(std::size_t)>& job, const std::function<void(std::size_t, std::size_t)>& progress,
-              bool share_cores) {
-  const std::size_t cores = std::max(1u, std::thread::hardware_concurrency());
+              bool share_cores, int usable_cores) {
+  const std::size_t cores = usable_cores > 0 ? static_cast<std::size_t>(usable_cores) : std::max(1u, std::thread::hardware_concurrency());
   const std::size_t threads = std::max<std::size_t>(1, std::min<std::size_t>(count, workers > 0 ? static_cast<std::size_t>(workers) : cores));
   const int per_job = share_cores ? static_cast<int>(std::max<std::size_t>(1, cores / threads)) : 1;
   std::atomic<std::size_t> next{0};

@@ -32,7 +32,7 @@ bool StageLedger::up_to_date(const std::string& stage, const std::string& finger
 }
 
 void StageLedger::record(const std::string& stage, const std::string& fingerprint, const StageBasis& basis, bool ran, double wall_s, long jobs_run,
-                         long jobs_reused, const std::vector<std::string>& why) {
+                         long jobs_reused, const std::vector<std::string>& why, const std::vector<long>& jobs_by_rank) {
   if (!ran && up_to_date(stage, fingerprint)) {  // skipped: keep the wall time and jobs of the run that made it
     stages_[stage]["status"] = "skipped";
     write();
@@ -41,6 +41,7 @@ void StageLedger::record(const std::string& stage, const std::string& fingerprin
   stages_[stage] = {{"fingerprint", fingerprint}, {"done", true},       {"status", ran ? "run" : "skipped"}, {"wall_s", wall_s},
                     {"jobs_run", jobs_run},      {"jobs_reused", jobs_reused}, {"why", why},
                     {"basis", basis.to_json()}};
+  if (!jobs_by_rank.empty()) stages_[stage]["jobs_by_rank"] = jobs_by_rank;
   write();
 }
 

@@ -33,9 +33,10 @@ public:
   /// Records a stage's outcome (ran or skipped, wall time, jobs run and reused) and rewrites
   /// stages.json atomically; skipping a stage already done under `fingerprint` keeps the wall
   /// time and job counts of the run that made it.
-  /// `why`: the reasons it ran (dry_run_reasons), kept beside it.
+  /// `why`: the reasons it ran (dry_run_reasons), kept beside it; `jobs_by_rank`: over MPI ranks,
+  /// the jobs each ran (kept as "jobs_by_rank" when given).
   void record(const std::string& stage, const std::string& fingerprint, const StageBasis& basis, bool ran, double wall_s, long jobs_run = 0,
-              long jobs_reused = 0, const std::vector<std::string>& why = {});
+              long jobs_reused = 0, const std::vector<std::string>& why = {}, const std::vector<long>& jobs_by_rank = {});
   /// What `stage`'s recorded fingerprint was made of (empty when none is recorded).
   StageBasis recorded_basis(const std::string& stage) const;
   /// True when `stage` is recorded at all, done or not.

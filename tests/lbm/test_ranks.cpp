@@ -20,19 +20,6 @@ namespace {
 
 lbm::Communicator* g_world = nullptr;
 
-/// Layers [first, last) along `axis` of an x-fastest image of dimensions n.
-std::vector<std::uint8_t> layers_of(const std::array<std::int64_t, 3>& n, const std::vector<std::uint8_t>& image, int axis,
-                                    std::int64_t first, std::int64_t last) {
-  std::vector<std::uint8_t> out;
-  for (std::int64_t k = 0; k < n[2]; ++k)
-    for (std::int64_t j = 0; j < n[1]; ++j)
-      for (std::int64_t i = 0; i < n[0]; ++i) {
-        const std::int64_t x[3] = {i, j, k};
-        if (x[axis] >= first && x[axis] < last) out.push_back(image[static_cast<std::size_t>(i + n[0] * (j + n[1] * k))]);
-      }
-  return out;
-}
-
 struct Compared {
   lbm::PermeabilityResult ranks, one;  // `one` on rank 0 only
 };
@@ -40,17 +27,8 @@ struct Compared {
 /// `whole` solved over every rank (slabs balanced by pore voxels) and, on rank 0, on one rank.
 Compared solve_both_ways(const lbm::PermeabilityRequest& whole) {
   lbm::Communicator& world = *g_world;
-  const std::array<std::int64_t, 3> n = whole.n;
-  const int a = whole.axis;
-  const std::vector<std::int64_t> bounds = lbm::balanced_slabs(lbm::pores_per_layer(n, whole.solid, a), world.size());
-  lbm::Slab slab;
-  slab.axis = a, slab.whole = n, slab.rank = world.rank(), slab.ranks = world.size();
-  slab.first = bounds[static_cast<std::size_t>(slab.rank)], slab.last = bounds[static_cast<std::size_t>(slab.rank) + 1];
-  lbm::PermeabilityRequest part = whole;
-  part.n = slab.owned_dimensions();
-  part.solid = layers_of(n, whole.solid, a, slab.first, slab.last);
   Compared c;
-  c.ranks = lbm::compute_permeability(part, slab, world);
+  c.ranks = lbm::compute_permeability_over_ranks(whole, world);
   if (world.rank() == 0) c.one = lbm::compute_permeability(whole);
   return c;
 }

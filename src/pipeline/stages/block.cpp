@@ -27,9 +27,10 @@ Stage block_stage() {
                 c, "block", n, c.work.block, key,
                 [&](std::size_t i) {
                   const Snapshot& snap = snapshots.at(strain_of(i));
-                  return permeability_of(voxel::voxelize(snap.spheres, snapshot_spec(block_box(c.cells()), snap, s.voxel)), axis_of(i), s);
+                  return permeability_of(voxel::voxelize(snap.spheres, snapshot_spec(block_box(c.cells()), snap, s.voxel)), axis_of(i), s,
+                                         c.over_ranks() ? c.request.ranks : nullptr);
                 },
-                /*share_cores=*/true);  // the LBM's k does not depend on the thread count
+                Spread::all_ranks);  // over ranks, one solve split over all of them; in one process the LBM's k does not depend on the thread count
             std::string csv = "strain,axis,k_block,k_fem,k_arithmetic,k_geometric,k_harmonic,fem_over_block,closest_to_block,converged,steps\n";
             for (std::size_t i = 0; i < n; ++i) {
               const nlohmann::json b = job_result(c, "block", key(i));

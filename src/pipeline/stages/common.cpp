@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <fstream>
+#include <thread>
 
 #include <fmt/format.h>
+#include <omp.h>
 
 #include "core/csv_table.hpp"
 #include "core/error.hpp"
@@ -32,6 +34,47 @@ nlohmann::json job_result(const Context& c, const std::string& stage_name, const
   if (!r) throw InputError((c.request.out / "jobs" / stage_name / (key + ".json")).string(), 0, "missing or from other settings",
                            "run `shearperm reproduce --from " + stage_name + "`");
   return *r;
+}
+
+int Context::cores() const { return request.cores > 0 ? request.cores : static_cast<int>(std::max(1u, std::thread::hardware_concurrency())); }
+
+namespace {
+
+/// How many jobs a rank runs at once, and their threads.
+FarmSpec farm_spec(const Context& c, Spread spread) {
+  FarmSpec f;
+  f.slots = c.settings.jobs > 0 ? c.settings.jobs : c.cores();
+  f.threads_per_job = spread == Spread::one_core_each ? 1 : std::max(1, c.cores() / f.slots);
+  return f;
+}
+
+/// Every rank solves each job of `todo` together, with this rank's cores.
+void solve_together(const Context& c, const std::vector<std::size_t>& todo, const std::function<nlohmann::json(std::size_t)>& job,
+                    const std::function<void(std::size_t, const nlohmann::json&)>& store) {
+  const int threads_before = omp_get_max_threads();
+  omp_set_num_threads(c.cores());
+  for (std::size_t i : todo) store(i, job(i));
+  omp_set_num_threads(threads_before);
+}
+
+}  // namespace
+
+std::vector<long> lead_jobs(Context& c, const std::string& stage_name, const std::vector<std::size_t>& todo, Spread spread,
+               const std::function<nlohmann::json(std::size_t)>& job, const std::function<void(std::size_t, const nlohmann::json&)>& store) {
+  lbm::Communicator& ranks = *c.request.ranks;
+  const nlohmann::json order{{"stage", stage_name}, {"todo", todo}};
+  for (int r = 1; r < ranks.size(); ++r) ranks.send_text(r, order.dump());
+  if (spread != Spread::all_ranks) return farm_jobs(ranks, todo, farm_spec(c, spread), job, store);
+  solve_together(c, todo, job, store);
+  return {};
+}
+
+void serve_jobs(Context& c, Spread spread, const std::function<nlohmann::json(std::size_t)>& job) {
+  if (spread == Spread::all_ranks)
+    solve_together(c, c.order.at("todo").get<std::vector<std::size_t>>(), job, [](std::size_t, const nlohmann::json&) {});
+  else
+    farm_jobs(*c.request.ranks, {}, farm_spec(c, spread), job, {});
+  throw FollowerShareDone{};
 }
 
 const std::vector<Cell>& Context::cells() const {
@@ -94,17 +137,17 @@ std::vector<Cell> rev_cells(const std::vector<Cell>& cells) {
   return out;
 }
 
-lbm::PermeabilityResult solve_permeability(const voxel::Image& image, int axis, const CampaignSettings& s) {
+lbm::PermeabilityResult solve_permeability(const voxel::Image& image, int axis, const CampaignSettings& s, lbm::Communicator* ranks) {
   lbm::PermeabilityRequest r;
   r.n = image.grid.n, r.solid = image.data, r.dx = image.grid.dx, r.axis = axis;
   r.collision = s.collision == "bgk" ? lbm::Collision::bgk : lbm::Collision::trt, r.tau = s.tau;
   r.boundary = s.boundary == "periodic" ? lbm::Boundary::periodic : lbm::Boundary::pressure;
   r.tolerance = s.tolerance, r.max_steps = s.max_steps;
-  return lbm::compute_permeability(r);
+  return ranks ? lbm::compute_permeability_over_ranks(r, *ranks) : lbm::compute_permeability(r);
 }
 
-nlohmann::json permeability_of(const voxel::Image& image, int axis, const CampaignSettings& s) {
-  const lbm::PermeabilityResult p = solve_permeability(image, axis, s);
+nlohmann::json permeability_of(const voxel::Image& image, int axis, const CampaignSettings& s, lbm::Communicator* ranks) {
+  const lbm::PermeabilityResult p = solve_permeability(image, axis, s, ranks);
   return {{"k", p.k}, {"k_darcy", p.k / lbm::kDarcy}, {"k_dissipation", p.k_dissipation}, {"percolating", p.percolating}, {"converged", p.converged},
           {"flux_mismatch", p.flux_mismatch}, {"max_mach", p.max_mach}, {"reynolds", p.reynolds}, {"steps", p.steps}, {"wall_s", p.wall_s}};
 }

@@ -18,6 +18,7 @@
 #include "pipeline/campaign.hpp"
 #include "pipeline/campaign_progress.hpp"
 #include "pipeline/campaign_settings.hpp"
+#include "pipeline/job_farm.hpp"
 #include "pipeline/job_queue.hpp"
 #include "pipeline/stage_graph.hpp"
 #include "pipeline/stage_ledger.hpp"
@@ -40,6 +41,7 @@ struct Cell {
 
 struct JobCounts {
   long run = 0, reused = 0;
+  std::vector<long> by_rank;  // farmed over ranks: the jobs each rank ran (stages.json "jobs_by_rank")
 };
 
 struct Context {
@@ -56,6 +58,14 @@ struct Context {
     double voxelize = 0, morph = 0, spheres = 0, lbm_cell = 0, block = 0;
   } work;  // the progress plan's estimate of one job of each kind (plan_progress)
   bool stopped_before = false;  // the running stage was started under this fingerprint and stopped (a kill)
+  nlohmann::json order;         // on a follower rank: the leader's message that started the running stage's jobs
+
+  /// Several ranks share the campaign (CampaignRequest::ranks).
+  bool over_ranks() const { return request.ranks != nullptr && request.ranks->distributed(); }
+  /// A rank other than 0 of several: it runs its share of the stages' jobs and nothing else.
+  bool follower() const { return over_ranks() && request.ranks->rank() != 0; }
+  /// The cores this rank's jobs may use.
+  int cores() const;
 
   /// OUT/cells.json's unit cells (the band stage's output), read once it exists.
   const std::vector<Cell>& cells() const;
@@ -65,6 +75,18 @@ private:
   mutable std::vector<Cell> cells_;  // a cache of cells.json, not state
   mutable bool cells_loaded_ = false;
 };
+
+/// How a stage's jobs use the machine (and the ranks).
+enum class Spread {
+  one_core_each,  // single-threaded jobs, one per core at once (farmed over the ranks)
+  share_cores,    // results free of the thread count: idle cores go to the running jobs (farmed over the ranks)
+  all_ranks,      // each job solved by every rank together (the LBM over slabs), one after another; share_cores in one process
+};
+
+/// Thrown by cached_jobs on a follower rank once its share of a stage's jobs is done: what the
+/// stage's body does after its jobs (tables, files) is the leader's alone. Caught by the follower's
+/// loop (campaign.cpp), which waits for the leader's next stage.
+struct FollowerShareDone {};
 
 /// A stage: its declaration and the body that makes its outputs (returns the jobs it ran and reused).
 struct Stage {
@@ -101,10 +123,11 @@ voxel::VoxelizeSpec snapshot_spec(const voxel::Box& box, const Snapshot& snap, d
 std::vector<Cell> rev_cells(const std::vector<Cell>& cells);
 
 // ---- solves ----
-/// The LBM solve of `image` along `axis` with the campaign's settings.
-lbm::PermeabilityResult solve_permeability(const voxel::Image& image, int axis, const CampaignSettings& s);
+/// The LBM solve of `image` along `axis` with the campaign's settings; over every rank of `ranks`
+/// (collective, each holding the whole image) when given.
+lbm::PermeabilityResult solve_permeability(const voxel::Image& image, int axis, const CampaignSettings& s, lbm::Communicator* ranks = nullptr);
 /// Its JSON record (the perm stage's job result).
-nlohmann::json permeability_of(const voxel::Image& image, int axis, const CampaignSettings& s);
+nlohmann::json permeability_of(const voxel::Image& image, int axis, const CampaignSettings& s, lbm::Communicator* ranks = nullptr);
 /// k of each cell along `axis` at `strain` (perm job results).
 std::vector<double> cell_permeabilities(const Context& c, double strain, int axis);
 /// FEM over the 3 x 3 x 1 band block at `strain` along `axis`: cells in x (i) and y (j: lower
@@ -113,11 +136,22 @@ upscale::DarcyResult band_block_fem(const Context& c, double strain, int axis);
 
 bool wants(const CampaignSettings& s, const std::string& code);
 
+/// The jobs `todo` of `stage_name` over the ranks (Context::over_ranks), on the leader: the
+/// followers are told the stage, then the jobs are farmed (job_farm.hpp) or, for Spread::all_ranks,
+/// solved by every rank together one after another; store(i, result) for each (common.cpp).
+/// Returns the jobs each rank ran when farmed (empty when solved together).
+std::vector<long> lead_jobs(Context& c, const std::string& stage_name, const std::vector<std::size_t>& todo, Spread spread,
+               const std::function<nlohmann::json(std::size_t)>& job, const std::function<void(std::size_t, const nlohmann::json&)>& store);
+/// A follower's share of the running stage's jobs (the leader's c.order); throws FollowerShareDone.
+[[noreturn]] void serve_jobs(Context& c, Spread spread, const std::function<nlohmann::json(std::size_t)>& job);
+
 /// Runs `count` jobs through the ledger's cache: job(i) computes, key(i) names its result file;
-/// each is `work` of the progress plan (one number, or work(i) per job). `share_cores`: the jobs'
-/// results do not depend on the thread count (job_queue.hpp).
+/// each is `work` of the progress plan (one number, or work(i) per job). Over several ranks the
+/// leader alone consults and writes the ledger and the followers compute (lead_jobs, serve_jobs).
 template <class Work, class Key, class Job>
-JobCounts cached_jobs(Context& c, const std::string& stage_name, std::size_t count, Work&& work_spec, Key&& key, Job&& job, bool share_cores = false) {
+JobCounts cached_jobs(Context& c, const std::string& stage_name, std::size_t count, Work&& work_spec, Key&& key, Job&& job,
+                      Spread spread = Spread::one_core_each) {
+  if (c.follower()) serve_jobs(c, spread, [&](std::size_t i) { return nlohmann::json(job(i)); });
   const auto work = [&](std::size_t i) {
     if constexpr (std::is_arithmetic_v<std::decay_t<Work>>)
       return static_cast<double>(work_spec);
@@ -137,14 +171,15 @@ JobCounts cached_jobs(Context& c, const std::string& stage_name, std::size_t cou
   c.progress.begin_stage(stage_name, todo.size());
   c.progress.reused(reused_work);
   std::mutex progress_lock;  // the bar is not thread-safe; each finished job counts its own work
-  run_jobs(
-      todo.size(), c.settings.jobs,
-      [&](std::size_t t) {
-        c.ledger.store_job(stage_name, key(todo[t]), fp, job(todo[t]));
-        std::lock_guard<std::mutex> g(progress_lock);
-        c.progress.job_done(work(todo[t]));
-      },
-      {}, share_cores);
+  const auto store = [&](std::size_t i, const nlohmann::json& result) {
+    c.ledger.store_job(stage_name, key(i), fp, result);
+    std::lock_guard<std::mutex> g(progress_lock);
+    c.progress.job_done(work(i));
+  };
+  if (c.over_ranks() && !todo.empty())
+    n.by_rank = lead_jobs(c, stage_name, todo, spread, [&](std::size_t i) { return nlohmann::json(job(i)); }, store);
+  else
+    run_jobs(todo.size(), c.settings.jobs, [&](std::size_t t) { store(todo[t], job(todo[t])); }, {}, spread != Spread::one_core_each, c.cores());
   n.run = static_cast<long>(todo.size());
   return n;
 }
