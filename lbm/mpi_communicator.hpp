@@ -40,4 +40,12 @@ inline bool launched_by_mpi() {
   return false;
 }
 
+/// This process's rank as its launcher set it (0 without one), readable before MPI starts: a
+/// command line that every rank rejects alike is reported by rank 0 alone.
+inline int launcher_rank() {
+  for (const char* v : {"OMPI_COMM_WORLD_RANK", "PMI_RANK", "PMIX_RANK"})
+    if (const char* s = std::getenv(v)) return std::atoi(s);
+  return 0;
+}
+
 }  // namespace shearperm::lbm

@@ -70,8 +70,9 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForAllHelp& e) {
     return root.exit(e);
   } catch (const CLI::ParseError& e) {
-    // bad arguments are bad input: one line, exit 2 (the contract), not CLI11's own codes
-    std::cerr << "shearperm: " << one_line(e.what()) << " (see --help)\n";
+    // bad arguments are bad input: one line, exit 2 (the contract), not CLI11's own codes; under
+    // mpirun every rank meets them, and rank 0 speaks for all
+    if (lbm::launcher_rank() == 0) std::cerr << "shearperm: " << one_line(e.what()) << " (see --help)\n";
     return 2;
   }
   if (global.threads > 0) omp_set_num_threads(global.threads);

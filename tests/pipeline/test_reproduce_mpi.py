@@ -10,7 +10,7 @@ last bit from run to run). Run by ctest with the binary as argument; skipped (77
   two ranks reuses the calibrate jobs that reached rank 0 and ends with the same results;
 - a two-seed ensemble over two ranks (each rank one seed's campaign) gives seed 2 the one-process
   campaign's shear and cell permeabilities, and ensemble.json both seeds;
-- bad input over ranks (an unknown --only stage) exits 2 with one line of ours."""
+- bad input over ranks (an unknown --only stage, a missing scene file) exits 2 with one line of ours."""
 import json
 import os
 import shutil
@@ -167,6 +167,11 @@ def ours(res):
 res = run(os.path.join(work, "bad"), "--only", "nosuchstage", ranks=2)
 if res.returncode != 2 or len(ours(res)) != 1 or "nosuchstage" not in ours(res)[0]:
     failures.append(f"an unknown stage over two ranks: rc {res.returncode}, {ours(res)}")
+
+res = subprocess.run([mpirun, "-n", "2", binary, "reproduce", os.path.join(work, "missing.toml"), "-o", os.path.join(work, "bad")],
+                     capture_output=True, text=True, timeout=120, env=env)
+if res.returncode != 2 or len(ours(res)) != 1 or "missing.toml" not in ours(res)[0]:
+    failures.append(f"a missing scene over two ranks: rc {res.returncode}, {ours(res)}")
 
 shutil.rmtree(work, ignore_errors=True)
 if failures:
