@@ -98,6 +98,22 @@ PermeabilityResult compute_permeability(const PermeabilityRequest& r) {
   return compute_permeability(r, Slab::whole_image(r.n, r.axis >= 0 && r.axis < 3 ? r.axis : 0), serial);
 }
 
+std::vector<double> speed_on_plane(const PermeabilityResult& p, int normal, std::int64_t index) {
+  if (normal < 0 || normal > 2 || index < 0 || index >= p.n[normal]) throw std::invalid_argument("speed_on_plane: no such plane of the image");
+  const int u = normal == 0 ? 1 : 0, v = normal == 2 ? 1 : 2;  // the plane's axes, u fastest
+  std::vector<double> plane(static_cast<std::size_t>(p.n[u] * p.n[v]), 0.0);
+  const std::array<std::int64_t, 3>& g = p.node_grid;
+  for (std::size_t node = 0; node < std::min(p.owned_nodes, p.voxel_of_node.size()); ++node) {
+    const std::int64_t w = p.voxel_of_node[node];
+    std::array<std::int64_t, 3> x{w % g[0], (w / g[0]) % g[1], w / (g[0] * g[1])};
+    if (p.split_axis >= 0) x[p.split_axis] += p.first_layer;
+    if (x[normal] != index) continue;
+    const double speed = std::sqrt(p.flow.ux[node] * p.flow.ux[node] + p.flow.uy[node] * p.flow.uy[node] + p.flow.uz[node] * p.flow.uz[node]);
+    plane[static_cast<std::size_t>(x[u] + p.n[u] * x[v])] = speed * p.velocity_scale;
+  }
+  return plane;
+}
+
 PermeabilityResult compute_permeability_over_ranks(const PermeabilityRequest& whole, Communicator& comm) {
   if (!comm.distributed()) return compute_permeability(whole);
   validate(whole, whole.n);
@@ -194,6 +210,7 @@ PermeabilityResult compute_permeability(const PermeabilityRequest& r, const Slab
   out.fluid_nodes = static_cast<std::int64_t>(fluid_nodes);
   out.mflups = fluid_nodes * static_cast<double>(out.flow.steps_run) / solve_s / 1e6;
   out.voxel_of_node = domain.voxel_of_node;
+  out.node_grid = domain.n, out.split_axis = domain.split_axis, out.first_layer = domain.first_layer, out.owned_nodes = domain.updated;
   out.velocity_scale = s.relaxation.viscosity() * r.dx * r.dx / driving_gradient(s, domain);
   out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;

@@ -66,6 +66,13 @@ struct PermeabilityResult {
   double wall_s = 0;
   std::array<std::int64_t, 3> n{0, 0, 0};  // domain simulated (mirrored: twice the axis length)
   std::vector<std::int64_t> voxel_of_node; // for the velocity field output
+  // where the nodes lie: voxel_of_node indexes a grid of `node_grid` voxels (a rank's layers with
+  // its halo layers), whose layer 0 along `split_axis` (-1: the whole image) is the image's
+  // `first_layer`; the first `owned_nodes` nodes are the rank's own, the rest halo copies
+  std::array<std::int64_t, 3> node_grid{0, 0, 0};
+  int split_axis = -1;
+  std::int64_t first_layer = 0;
+  std::size_t owned_nodes = 0;
   double velocity_scale = 0;     // lattice velocity -> velocity per unit (∇p/μ) [m²]: ν dx² / G
   FlowField flow;
 };
@@ -89,6 +96,13 @@ PermeabilityResult compute_permeability(const PermeabilityRequest& request, cons
 /// returns the one-rank run's numbers (the global sums are order-free: exact_sum.hpp). Throws as
 /// above, and std::invalid_argument when there are fewer layers than ranks or a slab has no pore.
 PermeabilityResult compute_permeability_over_ranks(const PermeabilityRequest& whole, Communicator& comm);
+
+/// The speed |u| (velocity per unit ∇p/μ, m²: lattice speed × velocity_scale) at the voxels of the
+/// plane normal to `normal` through layer `index` of the simulated image (its two axes in
+/// increasing order, the lower one fastest), 0 in the solid and where another rank owns
+/// the voxel: the ranks' planes summed give the whole plane exactly. Throws std::invalid_argument
+/// for an axis outside 0..2 or an index outside the image.
+std::vector<double> speed_on_plane(const PermeabilityResult& result, int normal, std::int64_t index);
 
 /// Peak memory compute_permeability will take for `request` (bytes), counted from the image before
 /// anything large is allocated: per voxel of the simulated domain, the image its caller read, the

@@ -29,6 +29,7 @@ FILES=(
   shear/history.csv shear/profiles.csv shear/profile_history.csv shear/fabric.csv shear/summary.json shear/band.json
   shear/scene.json shear/compaction.json
   fields/c01_s0.040_y.vti
+  specimen.json specimen_speed_y.csv specimen_speed_x.csv
 )
 
 (cd "$repo" && OMP_NUM_THREADS=2 "$binary" reproduce tests/pipeline/tiny.toml -o "$out" --quiet)

@@ -13,7 +13,7 @@ from .common import InputProblem, NotRun, num
 from .tracking import record, tracked_json
 
 STAGE_ORDER = ["shear", "band", "voxelize", "morph", "perm", "cells", "upscale", "kc", "rev", "block",
-               "crosschecks", "calibrate", "results", "report"]
+               "specimen_cells", "specimen", "crosschecks", "calibrate", "results", "report"]
 REQUIRED = {  # file under OUT/ -> the stage that writes it (stages.json: written by the campaign itself)
     "shear/history.csv": "shear", "shear/profiles.csv": "shear", "shear/fabric.csv": "shear",
     "shear/summary.json": "shear", "shear/band.json": "shear", "cells.csv": "cells",
@@ -21,7 +21,8 @@ REQUIRED = {  # file under OUT/ -> the stage that writes it (stages.json: writte
     "block.csv": "block", "crosschecks.json": "crosschecks", "results.json": "results", "stages.json": None,
 }
 OPTIONAL = {"cells.json": "band", "shear/scene.json": "shear", "shear/compaction.json": "shear", "shear/profile_history.csv": "shear",
-            "provenance.json": None, "calibrate.json": "calibrate", "fields/*.vti": "rev"}
+            "provenance.json": None, "calibrate.json": "calibrate", "fields/*.vti": "rev", "specimen.json": "specimen",
+            "specimen_speed_*.csv": "specimen"}
 FILES = {**REQUIRED, **OPTIONAL}
 COLUMNS = {  # CSV -> the columns the report reads (a file without one of them is refused, exit 2)
     "shear/history.csv": ["strain", "stress_ratio", "friction_angle_deg", "mean_stress", "porosity",
@@ -194,5 +195,6 @@ def load_campaign(out):
     c.scene = load_json(out, "shear/scene.json", optional=True)
     c.provenance = load_json(out, "provenance.json", optional=True)
     c.calibrate = load_json(out, "calibrate.json", optional=True)
+    c.specimen = load_json(out, "specimen.json", optional=True)  # a campaign before the specimen stage has none
     c.fields = sorted((out / "fields").glob("*.vti")) if (out / "fields").is_dir() else []
     return c

@@ -104,6 +104,7 @@ CampaignSettings load_campaign_settings(const std::filesystem::path& scene, cons
   if (node && !node->as_table()) rd.fail(*node, "'campaign' must be a [campaign] table");
   const toml::table& t = node ? *node->as_table() : empty;
   rd.only_keys(t, "campaign", {"strains", "voxel", "axes", "collision", "tau", "boundary", "tolerance", "max_steps", "refine", "kc_space", "jobs", "rev_strains", "rev_points", "block", "block_strains", "block_axes", "crosschecks", "cell_offset",
+                               "specimen", "specimen_voxel", "specimen_tau", "specimen_max_steps",
                                "calibrate", "calibrate_voxels", "calibrate_lbm_size", "calibrate_taus", "calibrate_gradients", "calibrate_stability_steps",
                                "calibrate_safeties", "calibrate_inertial_numbers", "calibrate_dem_seeds", "calibrate_dem_size", "calibrate_dem_strain"});
   c.strains = number_list(rd, t, "strains", c.strains);
@@ -160,6 +161,15 @@ CampaignSettings load_campaign_settings(const std::filesystem::path& scene, cons
       c.crosschecks.push_back(*v);
     }
   }
+  c.specimen = rd.flag(t, "specimen").value_or(c.specimen);
+  c.specimen_voxel = rd.number(t, "specimen_voxel").value_or(c.voxel);
+  if (!(c.specimen_voxel > 0)) rd.fail(*t.get("specimen_voxel"), "'specimen_voxel' must be a positive length (m)", "e.g. specimen_voxel = 0.1e-3");
+  c.specimen_tau = rd.number(t, "specimen_tau").value_or(c.specimen_tau);
+  if (!(c.specimen_tau > 0.5)) rd.fail(*t.get("specimen_tau"), "'specimen_tau' must be above 0.5");
+  const double specimen_steps = rd.number(t, "specimen_max_steps").value_or(static_cast<double>(c.specimen_max_steps));
+  if (!(specimen_steps >= 1) || specimen_steps != std::floor(specimen_steps))
+    rd.fail(*t.get("specimen_max_steps"), "'specimen_max_steps' must be a whole number >= 1");
+  c.specimen_max_steps = static_cast<long>(specimen_steps);
   read_calibrate(rd, t, c);
   return c;
 }

@@ -31,6 +31,12 @@ struct CampaignSettings {
   // band's most-rotated grain, the host row below it), to measure what the placement alone changes;
   // the assembly is periodic in x and z, so any offset cuts whole cells
   std::vector<double> cell_offset{0.0, 0.0};
+  // the whole specimen between the platens at the last strain, solved directly along x and y beside
+  // the FEM of the grid of cells covering it and the layer models (stages/specimen.cpp)
+  bool specimen = false;
+  double specimen_voxel = 0;        // m; 0: the campaign voxel
+  double specimen_tau = 0.6;        // the specimen's pressure settles as c_s² k / (ν φ): a small ν settles it far sooner
+  long specimen_max_steps = 400000;
   CalibrateSettings calibrate;      // the calibrate stage's studies (calibrate, calibrate_* keys)
 };
 

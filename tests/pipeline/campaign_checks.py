@@ -93,6 +93,48 @@ def block_problems(out, rows_expected):
     return []
 
 
+SPECIMEN_FEM_BAND = (0.8, 1.0)  # FEM of the cell grid / direct k: the cells' no-slip sides only lower k; 0.926 (y), 0.961 (x) measured on tiny.toml
+
+
+def specimen_problems(out):
+    """The specimen stage's table: the direct k along y and x converged and percolating; the
+    specimen's porosity equal to the voxel-weighted mean of its grid cells' (they tile its voxels
+    exactly: two voxelizations of the same voxel centres); the FEM of the grid within its Wiener
+    bounds (harmonic, arithmetic) and below the direct k by under 20%; the mid-plane speed files
+    the size of the specimen, non-negative, with flow."""
+    failures = []
+    spec = json.load(open(os.path.join(out, "specimen.json")))
+    if not spec.get("on"):
+        return ["specimen.json: the stage is off"]
+    rows = {r["axis"]: r for r in spec["rows"]}
+    if set(rows) != {"x", "y"}:
+        return [f"specimen.json: rows {sorted(rows)}"]
+    nx, ny, nz = spec["voxels"]
+    cx, cy, cz = spec["cells"]
+    pores = voxels = 0.0
+    for l in range(cz):
+        for j in range(cy):
+            for i in range(cx):
+                edge = [(n * (p + 1)) // c - (n * p) // c for n, p, c in ((nx, i, cx), (ny, j, cy), (nz, l, cz))]
+                cell = json.load(open(os.path.join(out, "jobs", "specimen_cells", f"g{i}_{j}_{l}_x.json")))["result"]
+                pores += cell["porosity"] * edge[0] * edge[1] * edge[2]
+                voxels += edge[0] * edge[1] * edge[2]
+    if voxels != nx * ny * nz or abs(pores / voxels - spec["porosity"]) > 1e-12:
+        failures.append(f"specimen porosity {spec['porosity']} against {pores / voxels} from its {cx * cy * cz} cells ({voxels} of {nx * ny * nz} voxels)")
+    for axis, r in rows.items():
+        ratio = r["k_fem"] / r["k_direct"]
+        print(f"specimen {axis}: direct {r['k_direct']:.4e} m2 ({r['direct_steps']} steps), FEM of the grid / direct {ratio:.4f}, "
+              f"harmonic {r['k_harmonic'] / r['k_direct']:.4f}, arithmetic {r['k_arithmetic'] / r['k_direct']:.4f}, layers {r['k_layers_kc'] / r['k_direct']:.4f}")
+        if not r["direct_converged"] or not SPECIMEN_FEM_BAND[0] < ratio < SPECIMEN_FEM_BAND[1]:
+            failures.append(f"specimen {axis}: converged {r['direct_converged']}, FEM / direct {ratio:.4f} outside {SPECIMEN_FEM_BAND}")
+        if not r["k_harmonic"] * (1 - 1e-9) <= r["k_fem"] <= r["k_arithmetic"] * (1 + 1e-9):
+            failures.append(f"specimen {axis}: FEM {r['k_fem']} outside its Wiener bounds [{r['k_harmonic']}, {r['k_arithmetic']}]")
+        speed = [[float(v) for v in line.split(",")] for line in open(os.path.join(out, f"specimen_speed_{axis}.csv")) if not line.startswith("#")]
+        if len(speed) != ny or any(len(row) != nx for row in speed) or min(map(min, speed)) < 0 or max(map(max, speed)) <= 0:
+            failures.append(f"specimen_speed_{axis}.csv: {len(speed)} rows (want {ny} of {nx}), or negative or no speed")
+    return failures
+
+
 def crosscheck_problems(out, has):
     """crosschecks.json: each code of `has` ({code: present on this build and machine}) that is
     present must have run; one that is not is printed as skipped, with the reason."""

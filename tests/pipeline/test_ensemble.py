@@ -4,7 +4,7 @@ shearperm binary as argument.
   fixture's, each headline value scaled by a stored factor; `shearperm ensemble` must give scipy's
   mean, sample standard deviation, 95% Student-t interval, min and max of every row, the flags
   (paper inside the interval, inside the range) and the count of seeds within each band;
-- a real ensemble of tests/pipeline/tiny.toml (two seeds, the calibrate, block and cross-check
+- a real ensemble of tests/pipeline/tiny.toml (two seeds, the calibrate, block, specimen and cross-check
   stages off) killed by SIGKILL during the second seed and rerun with the same command: the first
   seed is reused whole (every stage skipped), the second finishes, ensemble.json holds both seeds'
   values as their own results.json have them, and the two packings differ;
@@ -114,7 +114,7 @@ failures.extend(one_line_failure("missing seed", run("ensemble", stored, "--seed
 
 # ---- a real ensemble, killed during its second seed and resumed ----
 scene = os.path.join(here, "tiny.toml")
-cheap = ["--set", "campaign.calibrate=false", "--set", "campaign.block=false", "--set", "campaign.crosschecks=[]", "--set", "run.profile_every=0"]
+cheap = ["--set", "campaign.calibrate=false", "--set", "campaign.block=false", "--set", "campaign.specimen=false", "--set", "campaign.crosschecks=[]", "--set", "run.profile_every=0"]
 out = os.path.join(work, "ens")
 cmd = [binary, "--quiet", "reproduce", scene, "-o", out, "--seeds", "2-3", *cheap]
 proc = subprocess.Popen(cmd, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)

@@ -4,7 +4,9 @@
   every headline number; cells.json places the nine band-block cells on a 3 x 3 grid of pitch
   one cell size (Table 1) and three host cells outside it; cells.csv has a row per cell, strain and axis;
   rev.csv a curve of 8 cubes per REV cell and strain, ending at 1; block.csv the direct LBM solve of
-  the band block per strain and axis, within 5% of its FEM upscaling; crosschecks.json: OpenVDB's
+  the band block per strain and axis, within 5% of its FEM upscaling; specimen.json the whole
+  specimen's direct k along y and x, its porosity that of its grid of cells, the grid's FEM within
+  its Wiener bounds and 0-20% below the direct k (campaign_checks.specimen_problems); crosschecks.json: OpenVDB's
   voxelizer equals the seed fill, CGAL's areas and OpenFOAM's k are there (or the reason they are not);
 - an unchanged rerun skips every stage and rewrites no job file; a finished shear run of the same
   scene copied into a new OUT/shear/ is adopted (--only band runs on it);
@@ -31,7 +33,7 @@ sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."
 from cli_checks import one_line_failure  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from campaign_checks import block_problems, crosscheck_problems, headline_problems, kill_resume_problems  # noqa: E402
+from campaign_checks import block_problems, crosscheck_problems, headline_problems, kill_resume_problems, specimen_problems  # noqa: E402
 
 binary = sys.argv[1]
 scene = os.path.join(os.path.dirname(os.path.abspath(__file__)), "tiny.toml")
@@ -100,6 +102,7 @@ if len(rev) != 2 * 2 * 8 or not all(abs(float(r["normalized_dissipation"]) - 1) 
 
 # the direct solve of the band block, per strain and axis, beside its FEM upscaling (campaign_checks.py)
 failures.extend(block_problems(out, 4))
+failures.extend(specimen_problems(out))
 
 # calibrate: every study present; the finest voxel is its own reference; the TRT stability run at
 # the campaign's tau and gradient is the campaign's own solve again (bit for bit: k_error exactly 0);
@@ -209,7 +212,8 @@ def ran(res):
     return {name for name, status in stages(res).items() if status == "run"}
 
 
-ALL = {"shear", "band", "voxelize", "morph", "spheres", "perm", "cells", "upscale", "kc", "rev", "block", "crosschecks", "calibrate", "results", "report"}
+ALL = {"shear", "band", "voxelize", "morph", "spheres", "perm", "cells", "upscale", "kc", "rev", "block", "specimen_cells", "specimen", "crosschecks",
+       "calibrate", "results", "report"}
 
 # --dry-run on the finished campaign: every stage reused; with a changed setting, the stages that
 # read it and those after them, each saying which parameter changed; nothing written
@@ -220,7 +224,7 @@ if res.returncode != 0 or {s["action"] for s in plan.values()} != {"reuse"} or s
     failures.append(f"dry run of a finished campaign: {res.stdout if res.returncode == 0 else res.stderr}")
 res = run("reproduce", scene, "-o", out, "--dry-run", "--set", "campaign.tau=0.8")
 plan = {s["stage"]: s for s in json.loads(res.stdout)["stages"]} if res.returncode == 0 else {}
-lbm_after = {"perm", "cells", "upscale", "kc", "rev", "block", "crosschecks", "calibrate", "results", "report"}
+lbm_after = {"perm", "cells", "upscale", "kc", "rev", "block", "specimen_cells", "specimen", "crosschecks", "calibrate", "results", "report"}
 if {n for n, s in plan.items() if s["action"] == "rerun"} != lbm_after or "parameter campaign.tau changed: 1 -> 0.8" not in plan.get("perm", {}).get("why", []) \
         or "input perm changed" not in plan.get("cells", {}).get("why", []):
     failures.append(f"dry run with tau 0.8: {plan}")

@@ -2,7 +2,8 @@
 ledger) and the band block's LBM solves split over both, against the one-process campaign of
 tests/pipeline/tiny.toml (the cross-check stage off: it is not farmed and CGAL's area moves in its
 last bit from run to run). Run by ctest with the binary as argument; skipped (77) without mpirun.
-- the same shear run adopted, both ranks run some of the perm stage's jobs (stages.json
+- the same shear run adopted (tiny.toml's specimen stage on: the whole specimen's direct solves
+  split over both ranks, its grid's cells farmed), both ranks run some of the perm stage's jobs (stages.json
   jobs_by_rank), and the farmed campaign's every job result (voxelize, morph, spheres, perm,
   rev, block, calibrate with its DEM runs) and its tables (cells.csv, block.csv, rev.csv,
   upscale.csv, anisotropy.csv, kc.json, calibrate.json) and headline equal the one process's, wall times aside;
@@ -73,7 +74,7 @@ def differences(a, b, stages=None):
                 out.append(os.path.relpath(pa, a))
     if stages:
         return out
-    for f in ("cells.csv", "block.csv", "rev.csv", "upscale.csv", "anisotropy.csv"):
+    for f in ("cells.csv", "block.csv", "rev.csv", "upscale.csv", "anisotropy.csv", "specimen.csv", "specimen_speed_y.csv", "specimen_speed_x.csv"):
         if csv_without_timing(os.path.join(a, f)) != csv_without_timing(os.path.join(b, f)):
             out.append(f)
     for f in ("kc.json", "calibrate.json"):
@@ -108,7 +109,7 @@ if res.returncode != 0:
     failures.append(f"the campaign over two ranks failed (rc {res.returncode}): {res.stderr[-600:]}")
 else:
     diff = differences(one, two)
-    jobs = sum(job_count(two, s) for s in ("voxelize", "morph", "spheres", "perm", "rev", "block", "calibrate"))
+    jobs = sum(job_count(two, s) for s in ("voxelize", "morph", "spheres", "perm", "rev", "block", "specimen_cells", "specimen", "calibrate"))
     print(f"two ranks: {jobs} job results and the tables against one process: {len(diff)} differ")
     if diff or jobs == 0:
         failures.append(f"two ranks against one process: {diff[:8]} differ ({jobs} jobs)")
@@ -145,7 +146,7 @@ else:
 
 # ---- a two-seed ensemble over two ranks ----
 ensemble = os.path.join(work, "ensemble")
-res = run(ensemble, "--seeds", "2-3", "--set", "campaign.calibrate=false", "--set", "campaign.block=false", ranks=2)
+res = run(ensemble, "--seeds", "2-3", "--set", "campaign.calibrate=false", "--set", "campaign.block=false", "--set", "campaign.specimen=false", ranks=2)
 if res.returncode != 0:
     failures.append(f"the ensemble over two ranks failed: {res.stderr[-600:]}")
 else:

@@ -214,6 +214,18 @@ def check_fig16(fig):
         same(line(fig.axes[0], zone).get_ydata(), col("anisotropy.csv", "anisotropy_mean", sub), f"Fig. 16 {zone}")
 
 
+def check_speci(fig):
+    spec = json.loads((fixture / "specimen.json").read_text())
+    for j, axis in enumerate(("y", "x")):
+        speed = np.loadtxt(fixture / f"specimen_speed_{axis}.csv", delimiter=",", comments="#")
+        shown = fig.axes[j].images[0].get_array()  # the two maps, then the bars (the colour bars come after)
+        same(np.ma.filled(shown, 0.0).ravel(), (speed / speed[speed > 0].mean()).ravel(), f"specimen map k_{axis}")
+    rows = {r["axis"]: r for r in spec["rows"]}
+    bars = [p.get_height() for p in fig.axes[2].patches]
+    keys = ["k_fem", "k_arithmetic", "k_geometric", "k_harmonic", "k_layers_kc", "k_rows"]
+    same(bars, [rows[a][k] / rows[a]["k_direct"] for a in ("y", "x") for k in keys], "specimen bars")
+
+
 def check_stage_graph(fig):
     st = json.loads((fixture / "stages.json").read_text())
     a = fig.axes[0]
@@ -432,6 +444,7 @@ INJECT = {  # figure -> (mutation, file, stage the note must name)
     "fig14_kozeny_carman": (set_json("kc.json", ["y", "k0_darcy"], float("nan")), "kc.json", "kc"),
     "fig15_upscaling": (set_csv("upscale.csv", "k_fem", "nan", 1), "upscale.csv", "upscale"),
     "fig16_anisotropy": (set_csv("anisotropy.csv", "anisotropy_mean", "nan", 1), "anisotropy.csv", "upscale"),
+    "specimen": (remove("specimen.json"), "specimen.json", "specimen"),
     "stage_graph": (set_json("stages.json", ["stages", "voxelize", "wall_s"], float("nan")), "stages.json", None),
     "calib_voxel_measures": (set_json("calibrate.json", ["voxel_measures", 0, "sv_error"], None), "calibrate.json", "calibrate"),
     "calib_lbm_voxel": (set_json("calibrate.json", ["lbm_voxel", 1, "k_change"], float("nan")), "calibrate.json", "calibrate"),

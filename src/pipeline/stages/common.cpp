@@ -102,6 +102,11 @@ Snapshot read_snapshot(const fs::path& run, double strain) {
   for (std::size_t g = 0; g < t.rows(); ++g) s.spheres.push_back({x[g], y[g], z[g], r[g]});
   const auto b = parse_double_list<6>(t.metadata.at("box"), ',', SourcePos{path.string(), 0}, "box");
   s.box.lo = {b[0], b[1], b[2]}, s.box.hi = {b[3], b[4], b[5]};
+  const auto number_or = [&](const char* key, double fallback) {
+    const auto it = t.metadata.find(key);
+    return it == t.metadata.end() ? fallback : parse_finite_double(it->second, SourcePos{path.string(), 0}, key);
+  };
+  s.bottom_face = number_or("bottom_face", s.box.lo[1]), s.top_face = number_or("top_face", s.box.hi[1]), s.d50 = number_or("d50", 0.0);
   return s;
 }
 

@@ -56,6 +56,7 @@ struct Context {
   CampaignProgress progress;
   struct WorkModel {
     double voxelize = 0, morph = 0, spheres = 0, lbm_cell = 0, block = 0;
+    double specimen_cell = 0, specimen = 0;  // a grid cell's solve at the specimen voxel; one direct solve of the specimen
   } work;  // the progress plan's estimate of one job of each kind (plan_progress)
   bool stopped_before = false;  // the running stage was started under this fingerprint and stopped (a kill)
   nlohmann::json order;         // on a follower rank: the leader's message that started the running stage's jobs
@@ -109,6 +110,8 @@ nlohmann::json job_result(const Context& c, const std::string& stage, const std:
 struct Snapshot {
   std::vector<voxel::Sphere> spheres;
   voxel::Box box;
+  double bottom_face = 0, top_face = 0;  // m: the platens' inner faces (the box's y extent when the file has none)
+  double d50 = 0;                        // m (0 when the file does not say)
 };
 /// The shear run's snapshot at `strain`; throws InputError when the run has none there.
 Snapshot read_snapshot(const std::filesystem::path& run, double strain);
@@ -196,6 +199,8 @@ Stage upscale_stage();
 Stage kc_stage();
 Stage rev_stage();
 Stage block_stage();
+Stage specimen_cells_stage();
+Stage specimen_stage();
 Stage crosschecks_stage();
 Stage calibrate_stage();
 Stage results_stage();

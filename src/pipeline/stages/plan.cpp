@@ -17,6 +17,12 @@ void plan_progress(Context& c) {
   c.work.voxelize = kVoxelize * voxels, c.work.morph = kMorph * voxels, c.work.lbm_cell = kLbm * voxels;
   c.work.spheres = kSpheresPerCell;
   c.work.block = kBlockLbm * 9 * voxels + kVoxelize * 9 * voxels;
+  // the specimen: a grid cell at the specimen voxel; a direct solve over its ~35 cells' voxels (the
+  // default scene's at 0.1 mm: ~1,200 s at two ranks along x, 275 s along y; docs/campaign.md)
+  const double specimen_edge = cells.front().size / s.specimen_voxel, specimen_cell_voxels = specimen_edge * specimen_edge * specimen_edge;
+  c.work.specimen_cell = kLbm * specimen_cell_voxels;
+  c.work.specimen = 35 * kBlockLbm * specimen_cell_voxels;
+  const double specimen_cells = 35;  // a grid of about this many cells (the default scene's, 20% strain)
   const double n_cells = static_cast<double>(cells.size()), n_strains = static_cast<double>(s.strains.size()), n_axes = static_cast<double>(s.axes.size());
   const double n_rev = static_cast<double>(rev_cells(cells).size() * s.rev_strains.size());
   double crosschecks = 0;
@@ -31,6 +37,8 @@ void plan_progress(Context& c) {
                    {"kc", 0.01},
                    {"rev", n_rev * c.work.lbm_cell},
                    {"block", s.block ? static_cast<double>(s.block_strains.size() * s.block_axes.size()) * c.work.block : 0.0},
+                   {"specimen_cells", s.specimen ? 3 * specimen_cells * c.work.specimen_cell : 0.0},
+                   {"specimen", s.specimen ? 2 * c.work.specimen : 0.0},
                    {"crosschecks", crosschecks},
                    {"calibrate", calibrate_work(c)},
                    {"results", 0.01},

@@ -6,7 +6,7 @@
 namespace shearperm::pipeline {
 
 Stage report_stage() {
-  StageDecl d{"report", {"shear", "band", "cells", "upscale", "kc", "rev", "block", "crosschecks", "calibrate", "results"}, {}, {"report"}, {"report/index.html"}};
+  StageDecl d{"report", {"shear", "band", "cells", "upscale", "kc", "rev", "block", "specimen", "crosschecks", "calibrate", "results"}, {}, {"report"}, {"report/index.html"}};
   return {d, [](Context& c) {
             c.request.run_report(c.request.out);
             return JobCounts{1, 0};
