@@ -2,14 +2,16 @@
 // `shearperm reproduce`: the paper's campaign on a shear run, as a declared stage graph
 // (stage_graph.hpp; one file per stage in stages/, the graph in stages/registry.cpp), each stage
 // cached under a fingerprint of its inputs, parameters and code (stage_ledger.hpp):
-//   shear → band → voxelize → morph → perm → cells → upscale → kc → rev → block → crosschecks → calibrate → results → report
+//   shear → band → voxelize → morph → perm → cells → upscale → kc → rev → block → specimen_cells → specimen → crosschecks → calibrate → results → report
 // shear: the simple shear test; band: the 12 unit cells of
 // RUN/band.json (the paper's Table 1); voxelize: each cell at each campaign strain, seed fill at
 // the campaign voxel; morph: porosity, percolating porosity, Euler 6/26, surface / pore volume;
 // perm: the D3Q19 LBM along each campaign axis; cells: cells.csv, every cell's measures and k; upscale: FEM Darcy over the 3 x 3 x 1 band block
 // beside its averages; kc: Kozeny-Carman over all cells and strains; rev: the normalized dissipation
 // of growing sub-cubes of a band and a host cell (Fig. 11); block: a direct LBM solve of the whole
-// band block against its FEM upscaling and the means; crosschecks: OpenVDB, CGAL and OpenFOAM on a
+// band block against its FEM upscaling and the means; specimen_cells, specimen (with [campaign]
+// specimen = true): the whole specimen solved directly beside the FEM of its grid of cells and the
+// layer models (stages/specimen.cpp); crosschecks: OpenVDB, CGAL and OpenFOAM on a
 // subset of the cells; calibrate: speed against accuracy and stability on the campaign's own grains
 // (calibrate.hpp); results: the headline numbers
 // beside the paper's, each with its tolerance; report: OUT/report/index.html (run by the caller).
