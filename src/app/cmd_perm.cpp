@@ -142,6 +142,8 @@ Subcommand add_perm(CLI::App& root, const GlobalOptions& global) {
     // before anything large is allocated: refuse an image the machine cannot hold (the ranks
     // started on this machine share its memory)
     double estimate = static_cast<double>(lbm::permeability_memory_bytes(r));
+    if (world.distributed())  // a rank also holds up to two halo layers of its neighbours' (counted as if all pore)
+      estimate *= static_cast<double>(part.slab.layers() + 2) / static_cast<double>(part.slab.layers());
     world.max(std::span<double>(&estimate, 1));
     const auto memory_estimate = static_cast<std::uint64_t>(estimate) * static_cast<std::uint64_t>(ranks_on_this_machine(world));
     require_memory(opt->image, "the lattice Boltzmann solve", memory_estimate, "use a coarser voxel, a smaller box, more machines or --precision float");

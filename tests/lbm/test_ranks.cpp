@@ -62,6 +62,32 @@ TEST(Ranks, SquareDuctEqualsOneRankAndTheSeriesSolution) {
   EXPECT_NEAR(c.ranks.k_lattice / (0.0351443 * L * L), 1.0, 0.005);
 }
 
+// A drive far too strong: the Mach check stops the run on every rank at the same check (its maxima
+// are reduced over the ranks before the test), with the one-rank run's message: no rank goes on
+// alone into the next collective, where it would wait for ever.
+TEST(Ranks, DivergingRunStopsEveryRankAlike) {
+  lbm::PermeabilityRequest r;
+  r.n = {24, 12, 12};
+  r.solid.assign(static_cast<std::size_t>(24 * 12 * 12), 0);
+  r.gradient = 1e-4, r.tau = 0.52, r.max_steps = 20000;  // steady u ~ G L² / 8ν = 0.27: Mach 0.1 passed after a few hundred steps
+  std::string over_ranks, one_rank;
+  try {
+    lbm::compute_permeability_over_ranks(r, *g_world);
+  } catch (const std::runtime_error& e) {
+    over_ranks = e.what();
+  }
+  if (g_world->rank() == 0) {
+    try {
+      lbm::compute_permeability(r);
+    } catch (const std::runtime_error& e) {
+      one_rank = e.what();
+    }
+    std::printf("[ ranks ] diverging duct: %s\n", over_ranks.c_str());
+    EXPECT_EQ(over_ranks, one_rank);
+  }
+  EXPECT_NE(over_ranks.find("Mach number"), std::string::npos) << "rank " << g_world->rank() << ": " << over_ranks;
+}
+
 // Simple cubic spheres at φ = 0.216, 16 nodes per diameter, periodic: k / k_Zick-Homsy - 1 =
 // -0.029 (the one-rank test's figure, SphereArray.ErrorFallsFrom16To32NodesPerDiameter).
 TEST(Ranks, SphereArrayEqualsOneRankAndZickHomsy) {

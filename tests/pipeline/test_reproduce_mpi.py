@@ -11,7 +11,8 @@ last bit from run to run). Run by ctest with the binary as argument; skipped (77
   two ranks reuses the calibrate jobs that reached rank 0 and ends with the same results;
 - a two-seed ensemble over two ranks (each rank one seed's campaign) gives seed 2 the one-process
   campaign's shear and cell permeabilities, and ensemble.json both seeds;
-- bad input over ranks (an unknown --only stage, a missing scene file) exits 2 with one line of ours."""
+- bad input over ranks (an unknown --only stage, a missing scene file) exits 2 with one line of ours;
+  a subcommand that runs on one rank only (`shear`) is refused under mpirun, one line, nothing written."""
 import json
 import os
 import shutil
@@ -45,9 +46,9 @@ def run(out, *extra, ranks=1):
 
 def without_timing(x):
     if isinstance(x, dict):
-        # calibrate.json's "choices" are sentences that quote wall times
+        # calibrate.json's "choices" are sentences that quote wall times; a specimen solve records its ranks
         return {k: without_timing(v) for k, v in x.items()
-                if "wall" not in k and k not in ("particle_steps_per_s", "seconds_per_step", "shear_loop_s", "choices")}
+                if "wall" not in k and k not in ("particle_steps_per_s", "seconds_per_step", "shear_loop_s", "mflups", "choices", "ranks")}
     if isinstance(x, list):
         return [without_timing(v) for v in x]
     return x
@@ -173,6 +174,10 @@ res = subprocess.run([mpirun, "-n", "2", binary, "reproduce", os.path.join(work,
                      capture_output=True, text=True, timeout=120, env=env)
 if res.returncode != 2 or len(ours(res)) != 1 or "missing.toml" not in ours(res)[0]:
     failures.append(f"a missing scene over two ranks: rc {res.returncode}, {ours(res)}")
+
+res = subprocess.run([mpirun, "-n", "2", binary, "shear", scene, "-o", os.path.join(work, "bad_shear")], capture_output=True, text=True, timeout=120, env=env)
+if res.returncode != 2 or len(ours(res)) != 1 or "one rank only" not in ours(res)[0] or os.path.exists(os.path.join(work, "bad_shear")):
+    failures.append(f"`shear` under mpirun: rc {res.returncode}, {ours(res)}")
 
 shutil.rmtree(work, ignore_errors=True)
 if failures:
