@@ -12,7 +12,7 @@ from .calib_tables import calib_table
 from .common import DPI, PAPER_LAST_STRAIN, NotRun, esc, num
 from .data import strains_of
 from .figures.calib_common import calib_cell_text, campaign_settings, lbm_setting
-from .tables import crosscheck_html, headline_html, not_run, provenance_rows, stages_html, table_html
+from .tables import crosscheck_html, headline_html, not_run, provenance_rows, specimen_html, stages_html, table_html
 from .tracking import rows_text, watch
 
 CSS = """
@@ -167,6 +167,8 @@ from the files of {esc(c.out)}. Generated {esc(now)} by report/generate.py.</p>
 <h2>Headline numbers against the paper</h2>
 {headline_html(c)}
 {"".join(sections)}
+<h2>The whole specimen against its upscaling</h2>
+{specimen_html(c)}
 <h2>Cross-checks against external codes</h2>
 {crosscheck_html(c)}
 <h2>Wall time per stage</h2>

@@ -3,7 +3,7 @@ import datetime
 
 import numpy as np
 
-from .common import PAPER_LAST_STRAIN, esc, fmt, num
+from .common import DARCY, PAPER_LAST_STRAIN, esc, fmt, num
 from .data import axes_of, d50_of, paper, rev_voxel, strains_of
 from .loading import STAGE_ORDER
 
@@ -163,6 +163,37 @@ def crosscheck_html(c):
         else:
             parts.append(render(e, c) if render is openfoam_table else render(e))
     return "\n".join(parts)
+
+
+SPECIMEN_COLUMNS = [("k_fem", "FEM of the cell grid"), ("k_arithmetic", "arithmetic"), ("k_geometric", "geometric"),
+                    ("k_harmonic", "harmonic"), ("k_layers_kc", "layers, Kozeny-Carman"), ("k_rows", "cell rows")]
+
+
+def specimen_html(c):
+    """specimen.json's table: each direct k in darcy beside what the paper's method and the layer models make of
+    the same box, each with its ratio to the direct k."""
+    spec = c.specimen
+    if not isinstance(spec, dict):
+        return not_run(f"{c.source('specimen.json')} is missing (a campaign before the specimen stage)")
+    if not spec.get("on"):
+        return not_run("the specimen stage is off ([campaign] specimen = false)")
+    rows = []
+    for r in spec.get("rows", []):
+        kd = num(r.get("k_direct"))
+        if not kd:
+            continue
+        cells = [f"{esc(r.get('axis'))} ({'across' if r.get('axis') == 'y' else 'along'} the band)",
+                 f"{kd / DARCY:,.0f}" + ("" if r.get("direct_converged") else " (not converged)")]
+        for key, _ in SPECIMEN_COLUMNS:
+            v = num(r.get(key))
+            cells.append("–" if v is None else f"{v / DARCY:,.0f} ({v / kd:.3f})")
+        rows.append(cells)
+    layers = "; the layer model in series across the band, in parallel along it"
+    return (f"<p>The whole specimen between the platens at {100 * (num(spec.get('strain')) or 0):.0f}% strain, voxel "
+            f"{1e3 * (num(spec.get('voxel')) or 0):.2f} mm, τ {esc(spec.get('tau'))}, porosity {fmt(num(spec.get('porosity')))}, "
+            f"a grid of {esc('×'.join(str(n) for n in spec.get('cells', [])))} cells (specimen.json). k in darcy; in parentheses, over the "
+            f"direct LBM{layers}.</p>"
+            + table_html(["flow", "direct LBM"] + [label for _, label in SPECIMEN_COLUMNS], rows, numeric=set(range(1, 8))))
 
 
 def openvdb_table(rows):

@@ -37,7 +37,7 @@ std::string first_line_of(const std::string& command) {
 
 /// What the report's header states: the source commit, compiler, the Debian versions of the codes
 /// and libraries the campaign uses or is compared with, the machine, threads and the date.
-nlohmann::json provenance(const std::string& scene) {
+nlohmann::json provenance(const std::string& scene, const lbm::Communicator& world) {
   const std::string src = SHEARPERM_SOURCE_DIR;
   nlohmann::json libraries = {{"eigen", std::to_string(EIGEN_WORLD_VERSION) + "." + std::to_string(EIGEN_MAJOR_VERSION) + "." + std::to_string(EIGEN_MINOR_VERSION)}};
   for (const char* pkg : {"yade", "openfoam", "libopenvdb-dev", "libcgal-dev", "libplb-dev", "liggghts", "python3-matplotlib"}) {
@@ -57,6 +57,7 @@ nlohmann::json provenance(const std::string& scene) {
           {"libraries", libraries},
           {"machine", {{"cpu", cpu}, {"cores", std::thread::hardware_concurrency()}, {"system", std::string(u.sysname) + " " + u.release}}},
           {"threads", {{"shear", omp_get_max_threads()}, {"workers", std::thread::hardware_concurrency()}}},
+          {"ranks", world.size()},  // MPI ranks of the launch (1 without mpirun)
           {"date", date}};
 }
 
@@ -101,7 +102,7 @@ Subcommand add_reproduce(CLI::App& root, const GlobalOptions& global) {
     r.report_fingerprint = report_generator_fingerprint();
     r.ranks = global.world, r.cores = global.world->distributed() ? cores_per_rank(*global.world) : 0;  // one process: every core, as before
     const bool leader = global.world->rank() == 0;  // over several ranks only rank 0 writes OUT/'s shared files and prints
-    if (leader) r.provenance = provenance(o->scene);
+    r.provenance = provenance(o->scene, *global.world);  // every rank: an ensemble's seeds are written by the rank that runs them
     if (!o->seeds.empty()) {
       const std::vector<std::uint64_t> seeds = pipeline::parse_seeds(o->seeds);
       if (r.dry_run) throw shearperm::InputError("--dry-run with --seeds", "ask one seed's folder: shearperm reproduce SCENE -o OUT/seed_N --set packing.seed=N --dry-run");
