@@ -98,6 +98,30 @@ PermeabilityResult compute_permeability(const PermeabilityRequest& r) {
   return compute_permeability(r, Slab::whole_image(r.n, r.axis >= 0 && r.axis < 3 ? r.axis : 0), serial);
 }
 
+nlohmann::json to_json(const PermeabilityResult& res) {
+  return {{"k", res.k},
+          {"k_darcy", res.k / kDarcy},
+          {"k_dissipation", res.k_dissipation},
+          {"dissipation", res.k_dissipation},
+          {"percolating", res.percolating},
+          {"converged", res.converged},
+          {"steps", res.steps},
+          {"resumed_from", res.flow.resumed_from},
+          {"extrapolations", res.flow.extrapolations},
+          {"relative_change", res.relative_change},
+          {"porosity", res.porosity},
+          {"percolating_porosity", res.percolating_porosity},
+          {"max_mach", res.max_mach},
+          {"reynolds", res.reynolds},
+          {"flux_mismatch", res.flux_mismatch},
+          {"length", res.length},
+          {"area", res.area},
+          {"fluid_nodes", res.fluid_nodes},
+          {"halo_bytes_per_step", res.halo_bytes_per_step},
+          {"mflups", res.mflups},
+          {"wall_s", res.wall_s}};
+}
+
 std::vector<double> speed_on_plane(const PermeabilityResult& p, int normal, std::int64_t index) {
   if (normal < 0 || normal > 2 || index < 0 || index >= p.n[normal]) throw std::invalid_argument("speed_on_plane: no such plane of the image");
   const int u = normal == 0 ? 1 : 0, v = normal == 2 ? 1 : 2;  // the plane's axes, u fastest

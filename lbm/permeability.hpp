@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "lbm/communicator.hpp"
 #include "lbm/flow_solver.hpp"
 #include "lbm/slab_domain.hpp"
@@ -96,6 +98,12 @@ PermeabilityResult compute_permeability(const PermeabilityRequest& request, cons
 /// returns the one-rank run's numbers (the global sums are order-free: exact_sum.hpp). Throws as
 /// above, and std::invalid_argument when there are fewer layers than ranks or a slab has no pore.
 PermeabilityResult compute_permeability_over_ranks(const PermeabilityRequest& whole, Communicator& comm);
+
+/// The result's numbers as `shearperm perm` prints them (k, k_darcy, k_dissipation, percolating,
+/// converged, steps, resumed_from, extrapolations, relative_change, porosity, percolating_porosity,
+/// max_mach, reynolds, flux_mismatch, length, area, fluid_nodes, halo_bytes_per_step, mflups,
+/// wall_s; docs/cli.md), without the request's options.
+nlohmann::json to_json(const PermeabilityResult& result);
 
 /// The speed |u| (velocity per unit ∇p/μ, m²: lattice speed × velocity_scale) at the voxels of the
 /// plane normal to `normal` through layer `index` of the simulated image (its two axes in

@@ -17,6 +17,8 @@ packages=(
   libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libfmt-dev
   # Python helpers (report, cross-check scripts) use Debian's python3 at /usr/bin/python3
   python3 python3-numpy python3-matplotlib python3-skimage python3-scipy
+  # `import shearperm` (pybind11) and its tests (pytest)
+  python3-dev pybind11-dev python3-pytest
   # the report's browser test opens OUT/report/index.html in headless Chromium
   chromium
   # external codes for cross-checks and peer benchmarks (later issues)

@@ -91,6 +91,16 @@ shearperm_script_test(cli.reproduce pipeline/test_reproduce_cli.py unit 900)
 # ensemble's seeds over the ranks (skipped without mpirun)
 shearperm_script_test(cli.reproduce_mpi pipeline/test_reproduce_mpi.py unit 900)
 set_tests_properties(cli.reproduce_mpi PROPERTIES SKIP_RETURN_CODE 77)
+# `import shearperm` against the command line, bit for bit (pytest; skipped without the module or pytest)
+execute_process(COMMAND ${SHEARPERM_PYTHON} -c "import pytest" RESULT_VARIABLE SHEARPERM_NO_PYTEST OUTPUT_QUIET ERROR_QUIET)
+if(SHEARPERM_HAS_PYTHON_MODULE AND SHEARPERM_NO_PYTEST EQUAL 0)
+  add_test(NAME python.module COMMAND ${SHEARPERM_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python/test_module.py)
+  set_tests_properties(python.module PROPERTIES LABELS unit TIMEOUT 300 ENVIRONMENT
+                       "PYTHONPATH=${CMAKE_BINARY_DIR}/python;SHEARPERM_BINARY=$<TARGET_FILE:shearperm>;OMP_NUM_THREADS=1")
+else()
+  add_test(NAME python.module COMMAND sh -c "echo 'no Python module (pybind11-dev) or no pytest (python3-pytest) at configure time'; exit 77")
+  set_tests_properties(python.module PROPERTIES LABELS unit SKIP_RETURN_CODE 77)
+endif()
 # seed ensembles: the statistics against scipy on stored numbers, a killed two-seed ensemble resumed
 shearperm_script_test(cli.ensemble pipeline/test_ensemble.py unit 900)
 # the attribution table (bench/attribution.py): its arithmetic by hand on stored ensembles, and its place in the ensemble report

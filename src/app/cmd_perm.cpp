@@ -166,38 +166,18 @@ Subcommand add_perm(CLI::App& root, const GlobalOptions& global) {
       lbm::write_velocity_vti(opt->vti, res.n, r.dx, part.image.grid.origin, res.voxel_of_node, res.flow.ux, res.flow.uy, res.flow.uz,
                               res.velocity_scale);
     if (!rank0) return;
-    emit_json({{"k", res.k},
-               {"k_darcy", res.k / lbm::kDarcy},
-               {"k_dissipation", res.k_dissipation},
-               {"dissipation", res.k_dissipation},
-               {"percolating", res.percolating},
-               {"converged", res.converged},
-               {"steps", res.steps},
-               {"resumed_from", res.flow.resumed_from},
-               {"extrapolations", res.flow.extrapolations},
-               {"relative_change", res.relative_change},
-               {"porosity", res.porosity},
-               {"percolating_porosity", res.percolating_porosity},
-               {"max_mach", res.max_mach},
-               {"reynolds", res.reynolds},
-               {"flux_mismatch", res.flux_mismatch},
-               {"length", res.length},
-               {"area", res.area},
-               {"axis", opt->axis},
-               {"collision", opt->collision},
-               {"tau", r.tau},
-               {"bc", opt->bc},
-               {"wrap", wrap_label(r)},
-               {"mirror", r.mirror},
-               {"precision", opt->precision},
-               {"fluid_nodes", res.fluid_nodes},
-               {"ranks", world.size()},
-               {"halo_bytes_per_step", res.halo_bytes_per_step},
-               {"memory_estimate_bytes", memory_estimate},
-               {"mflups", res.mflups},
-               {"wall_s", res.wall_s},
-               {"image", opt->image}},
-              opt->output);
+    nlohmann::json out = lbm::to_json(res);
+    out.update({{"axis", opt->axis},
+                {"collision", opt->collision},
+                {"tau", r.tau},
+                {"bc", opt->bc},
+                {"wrap", wrap_label(r)},
+                {"mirror", r.mirror},
+                {"precision", opt->precision},
+                {"ranks", world.size()},
+                {"memory_estimate_bytes", memory_estimate},
+                {"image", opt->image}});
+    emit_json(out, opt->output);
   }};
 }
 

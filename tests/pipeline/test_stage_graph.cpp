@@ -19,14 +19,16 @@ namespace {
 
 using Names = std::set<std::string>;
 
-const Names kAll = {"shear", "band", "voxelize", "morph", "spheres", "perm", "cells", "upscale", "kc", "rev", "block", "crosschecks", "calibrate", "results", "report"};
+const Names kAll = {"shear", "band", "voxelize", "morph", "spheres", "perm", "cells", "upscale", "kc", "rev", "block", "specimen_cells", "specimen",
+                    "crosschecks", "calibrate", "results", "report"};
 
 /// What reruns when a stage's own result changes: the stage and everything that reads it,
 /// directly or not (by hand, from what each stage's body reads).
 const std::map<std::string, Names>& expected_downstream() {
   static const std::map<std::string, Names> d = {
       {"shear", kAll},
-      {"band", {"band", "voxelize", "morph", "spheres", "perm", "cells", "upscale", "kc", "rev", "block", "crosschecks", "calibrate", "results", "report"}},
+      {"band", {"band", "voxelize", "morph", "spheres", "perm", "cells", "upscale", "kc", "rev", "block", "specimen_cells", "specimen", "crosschecks",
+                "calibrate", "results", "report"}},
       {"voxelize", {"voxelize", "morph", "perm", "cells", "upscale", "kc", "rev", "block", "crosschecks", "results", "report"}},
       {"morph", {"morph", "cells", "kc", "crosschecks", "results", "report"}},
       {"spheres", {"spheres", "cells", "results", "report"}},
@@ -36,6 +38,8 @@ const std::map<std::string, Names>& expected_downstream() {
       {"kc", {"kc", "results", "report"}},
       {"rev", {"rev", "report"}},
       {"block", {"block", "results", "report"}},
+      {"specimen_cells", {"specimen_cells", "specimen", "report"}},
+      {"specimen", {"specimen", "report"}},
       {"crosschecks", {"crosschecks", "report"}},
       {"calibrate", {"calibrate", "report"}},
       {"results", {"results", "report"}},
@@ -99,14 +103,15 @@ TEST(StageGraph, ACodeModuleChangeRerunsTheStagesThatCallItAndTheirDownstream) {
   // by hand: which stages call each module (the shear is not rerun by the voxelizers, the LBM or
   // the upscaling; the pore measures not by the LBM)
   const std::map<std::string, Names> callers = {
-      {"lbm", {"perm", "rev", "block", "calibrate"}},
-      {"voxel", {"voxelize", "morph", "spheres", "perm", "rev", "block", "crosschecks", "calibrate"}},
-      {"upscale", {"upscale", "kc", "block"}},
+      {"lbm", {"perm", "rev", "block", "specimen_cells", "specimen", "calibrate"}},
+      {"voxel", {"voxelize", "morph", "spheres", "perm", "rev", "block", "specimen_cells", "specimen", "crosschecks", "calibrate"}},
+      {"upscale", {"upscale", "kc", "block", "specimen"}},
       {"dem", {"shear", "calibrate"}},
       {"foam", {"crosschecks"}},
       {"pipeline/headline", {"upscale", "block", "results"}},
       {"pipeline/rev", {"rev"}},
       {"pipeline/calibrate", {"calibrate"}},
+      {"stages/specimen_grid", {"specimen_cells", "specimen"}},
   };
   const StageGraph g = campaign_graph();
   const auto params = some_parameters(g);
@@ -130,13 +135,13 @@ TEST(StageGraph, AParameterChangeRerunsTheStagesThatReadItAndTheirDownstream) {
   const std::map<std::string, Names> readers = {
       {"scene", {"shear", "calibrate"}},
       {"campaign.voxel", {"voxelize", "block", "crosschecks", "calibrate"}},
-      {"campaign.strains", {"voxelize", "morph", "spheres", "perm", "cells", "upscale", "kc", "crosschecks", "calibrate", "results"}},
+      {"campaign.strains", {"voxelize", "morph", "spheres", "perm", "cells", "upscale", "kc", "specimen_cells", "specimen", "crosschecks", "calibrate", "results"}},
       {"campaign.axes", {"perm", "cells", "upscale", "kc", "rev", "crosschecks", "calibrate", "results"}},
-      {"campaign.tau", {"perm", "rev", "block", "calibrate"}},
-      {"campaign.collision", {"perm", "rev", "block", "calibrate"}},
-      {"campaign.boundary", {"perm", "rev", "block", "calibrate"}},
-      {"campaign.tolerance", {"perm", "rev", "block", "calibrate"}},
-      {"campaign.max_steps", {"perm", "rev", "block", "calibrate"}},
+      {"campaign.tau", {"perm", "rev", "block", "specimen_cells", "specimen", "calibrate"}},
+      {"campaign.collision", {"perm", "rev", "block", "specimen_cells", "specimen", "calibrate"}},
+      {"campaign.boundary", {"perm", "rev", "block", "specimen_cells", "specimen", "calibrate"}},
+      {"campaign.tolerance", {"perm", "rev", "block", "specimen_cells", "specimen", "calibrate"}},
+      {"campaign.max_steps", {"perm", "rev", "block", "specimen_cells", "specimen", "calibrate"}},
       {"campaign.refine", {"upscale", "block"}},
       {"campaign.kc_space", {"kc"}},
       {"campaign.rev_strains", {"rev"}},
@@ -145,6 +150,10 @@ TEST(StageGraph, AParameterChangeRerunsTheStagesThatReadItAndTheirDownstream) {
       {"campaign.block_strains", {"block"}},
       {"campaign.block_axes", {"block"}},
       {"campaign.crosschecks", {"crosschecks"}},
+      {"campaign.specimen", {"specimen_cells", "specimen"}},
+      {"campaign.specimen_voxel", {"specimen_cells", "specimen"}},
+      {"campaign.specimen_tau", {"specimen_cells", "specimen"}},
+      {"campaign.specimen_max_steps", {"specimen_cells", "specimen"}},
       {"campaign.cell_offset", {"band"}},
       {"campaign.calibrate", {"calibrate"}},
       {"campaign.calibrate_voxels", {"calibrate"}},

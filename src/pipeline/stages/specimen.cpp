@@ -1,96 +1,25 @@
-// The specimen stages (beyond the paper; `[campaign] specimen = true`): the whole sheared specimen
-// between the platens at the last strain, the ground truth of the paper's upscaling.
-//   specimen_cells: a grid of unit cells covering the specimen exactly, each voxelized and solved
-//     along x, y and z as the campaign solves its cells (pressure faces, no-slip sides), at the
-//     specimen's voxel and τ (jobs farmed over MPI ranks);
-//   specimen: the specimen's image solved directly (over every MPI rank together): k_y across the
-//     band between pressure faces at the platens, x and z wrapping; k_x along the band by a body
-//     force, x and z wrapping, the platens walls. Beside them (a) the FEM Darcy solve of the cell
-//     grid (the paper's method applied to the whole specimen) and the cells' three means, (b) the
-//     layer models from the height profile: Kozeny-Carman through each slab's porosity (slabs one
-//     D50 thick, k0 fitted to the grid's own cells), in series across the slabs for k_y and in
-//     parallel along them for k_x, and the same with the cell rows' mean k. OUT/specimen.json,
-//     OUT/specimen.csv, and the speed on the x-y mid-plane of each direct solve,
-//     OUT/specimen_speed_AXIS.csv (the report's figure).
-// The grid: along x and z the periodic cell, along y platen to platen, each cut to whole voxels (the
-// wrap and the top platen lose under one) and divided into the whole number of cells nearest to the
-// campaign's cell size, their edges whole voxels as even as that allows (they differ by one voxel
-// at most; e.g. 59 voxels as 20, 20 and 19): the same box the direct solves see. The FEM takes the
-// cells as equal, of the mean edge.
+// The specimen stage (with [campaign] specimen = true; beyond the paper): the whole sheared specimen
+// between the platens at the last strain, the ground truth of the paper's upscaling, solved
+// directly (over every MPI rank together): k_y across the band between pressure faces at the
+// platens, x and z wrapping; k_x along the band by a body force, x and z wrapping, the platens
+// walls. Beside them (a) the FEM Darcy solve of the grid of cells of the specimen_cells stage (the
+// paper's method applied to the whole specimen) and the cells' three means, (b) the layer models
+// from the height profile: Kozeny-Carman through each slab's porosity (slabs one D50 thick, k0
+// fitted to the grid's own cells), in series across the slabs for k_y and in parallel along them
+// for k_x, and the same with the cell rows' mean k. OUT/specimen.json, OUT/specimen.csv, and the
+// speed on the x-y mid-plane of each direct solve, OUT/specimen_speed_AXIS.csv (the report's figure).
 #include <cmath>
 
 #include <fmt/format.h>
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
-#include "pipeline/stages/common.hpp"
+#include "pipeline/stages/specimen_grid.hpp"
 #include "upscale/cell_field.hpp"
 #include "upscale/kozeny_carman.hpp"
 
 namespace shearperm::pipeline {
 namespace {
-
-struct SpecimenGrid {
-  voxel::Box box;                     // the specimen image's box
-  double dx = 0;
-  std::array<std::int64_t, 3> voxels{};  // of the box along x, y, z
-  std::array<int, 3> cells{};          // along x, y, z
-  std::size_t count() const { return static_cast<std::size_t>(cells[0]) * cells[1] * cells[2]; }
-  std::array<int, 3> position(std::size_t i) const {
-    return {static_cast<int>(i % cells[0]), static_cast<int>((i / cells[0]) % cells[1]), static_cast<int>(i / (static_cast<std::size_t>(cells[0]) * cells[1]))};
-  }
-  /// The first voxel of cell `k` along `a` (k = cells[a]: the end).
-  std::int64_t bound(int a, int k) const { return voxels[a] * k / cells[a]; }
-  voxel::Box cell_box(std::size_t i) const {
-    const std::array<int, 3> p = position(i);
-    voxel::Box b;
-    for (int a = 0; a < 3; ++a)
-      b.lo[a] = box.lo[a] + static_cast<double>(bound(a, p[a])) * dx, b.hi[a] = box.lo[a] + static_cast<double>(bound(a, p[a] + 1)) * dx;
-    return b;
-  }
-  /// The FEM's cell: the mean edge along each axis.
-  Eigen::Vector3d mean_cell() const {
-    Eigen::Vector3d e;
-    for (int a = 0; a < 3; ++a) e[a] = static_cast<double>(voxels[a]) * dx / cells[a];
-    return e;
-  }
-};
-
-SpecimenGrid specimen_grid(const Snapshot& snap, double cell_size, double dx, const std::string& source) {
-  SpecimenGrid g;
-  g.dx = dx;
-  g.box.lo = {snap.box.lo[0], snap.bottom_face, snap.box.lo[2]};
-  const std::array<double, 3> extent{snap.box.hi[0] - snap.box.lo[0], snap.top_face - snap.bottom_face, snap.box.hi[2] - snap.box.lo[2]};
-  for (int a = 0; a < 3; ++a) {
-    g.voxels[a] = static_cast<std::int64_t>(std::floor(extent[a] / dx + 1e-9));
-    g.box.hi[a] = g.box.lo[a] + static_cast<double>(g.voxels[a]) * dx;
-    g.cells[a] = std::max(1, static_cast<int>(std::lround(static_cast<double>(g.voxels[a]) * dx / cell_size)));
-    if (g.voxels[a] < 4 * g.cells[a])
-      throw InputError(source, 0, "a specimen cell would be under four voxels across along " + std::string(kAxisName[a]), "give a smaller specimen_voxel");
-  }
-  return g;
-}
-
-const std::vector<std::string>& specimen_parameters() {
-  static const std::vector<std::string> p = [] {
-    std::vector<std::string> v = lbm_parameters();
-    v.insert(v.end(), {"campaign.strains", "campaign.specimen", "campaign.specimen_voxel", "campaign.specimen_tau", "campaign.specimen_max_steps"});
-    return v;
-  }();
-  return p;
-}
-
-/// The campaign's LBM settings at the specimen's τ.
-CampaignSettings at_specimen_tau(const CampaignSettings& s) {
-  CampaignSettings t = s;
-  t.tau = s.specimen_tau;
-  return t;
-}
-
-std::string grid_key(const SpecimenGrid& g, std::size_t cell, int axis) {
-  const std::array<int, 3> p = g.position(cell);
-  return fmt::format("g{}_{}_{}_{}", p[0], p[1], p[2], kAxisName[axis]);
-}
 
 const char* const kDirectKeys[2] = {"y", "x"};  // the direct solves: across the band, then along it
 
@@ -221,27 +150,8 @@ nlohmann::json specimen_table(const Context& c, const SpecimenGrid& g, const Sna
 
 }  // namespace
 
-Stage specimen_cells_stage() {
-  StageDecl d{"specimen_cells", {"shear", "band"}, specimen_parameters(), {"core", "voxel", "lbm", "stages/specimen"}, {}};
-  return {d, [](Context& c) -> JobCounts {
-            const CampaignSettings& s = c.settings;
-            if (!s.specimen) return {};
-            const Snapshot snap = read_snapshot(c.run, s.strains.back());
-            const SpecimenGrid g = specimen_grid(snap, c.cells().front().size, s.specimen_voxel, (c.request.out / "cells.json").string());
-            const CampaignSettings at_tau = at_specimen_tau(s);
-            const auto cell_of = [](std::size_t i) { return i / 3; };
-            const auto axis_of = [](std::size_t i) { return static_cast<int>(i % 3); };
-            return cached_jobs(c, "specimen_cells", 3 * g.count(), c.work.specimen_cell, [&](std::size_t i) { return grid_key(g, cell_of(i), axis_of(i)); },
-                               [&](std::size_t i) {
-                                 const voxel::Image image = voxel::voxelize(snap.spheres, snapshot_spec(g.cell_box(cell_of(i)), snap, s.specimen_voxel));
-                                 const lbm::PermeabilityResult p = solve_permeability(image, axis_of(i), at_tau);
-                                 return nlohmann::json{{"k", p.k}, {"porosity", p.porosity}, {"converged", p.converged}, {"steps", p.steps}};
-                               });
-          }};
-}
-
 Stage specimen_stage() {
-  StageDecl d{"specimen", {"shear", "band", "specimen_cells"}, specimen_parameters(), {"core", "voxel", "lbm", "upscale", "stages/specimen"}, {"specimen.json"}};
+  StageDecl d{"specimen", {"shear", "band", "specimen_cells"}, specimen_parameters(), {"core", "voxel", "lbm", "upscale", "stages/specimen_grid", "stages/specimen"}, {"specimen.json"}};
   return {d, [](Context& c) {
             const CampaignSettings& s = c.settings;
             if (!s.specimen) {

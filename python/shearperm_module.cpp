@@ -1,0 +1,205 @@
+// `import shearperm`: the toolkit's image, pore-measure, permeability and Kozeny-Carman functions for
+// Python (pybind11), the same code and numbers as the command line's `voxelize`, `morph`, `perm`,
+// `fit-kc` (docs/python.md). Images are numpy uint8 arrays indexed [z, y, x] (x fastest in memory,
+// as in the MetaImage files), 0 pore and any other value solid; returned images hold 0 and 255.
+// Bad input raises ValueError with the command line's one-line message; the GIL is released while a
+// solve runs.
+#include <omp.h>
+#include <pybind11/functional.h>
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <memory>
+#include <optional>
+#include <stdexcept>
+
+#include "core/error.hpp"
+#include "lbm/permeability.hpp"
+#include "upscale/kozeny_carman.hpp"
+#include "voxel/metaimage_io.hpp"
+#include "voxel/morphology.hpp"
+#include "voxel/voxelize.hpp"
+
+namespace py = pybind11;
+using namespace shearperm;
+
+namespace {
+
+/// nlohmann JSON as Python objects, through the json module (doubles keep every bit both ways).
+py::object to_python(const nlohmann::json& j) { return py::module_::import("json").attr("loads")(j.dump()); }
+
+/// An image as a numpy array [z, y, x] that owns the voxels (moved, not copied).
+py::array_t<std::uint8_t> to_array(voxel::Image&& image) {
+  auto* data = new std::vector<std::uint8_t>(std::move(image.data));
+  py::capsule owner(data, [](void* p) { delete static_cast<std::vector<std::uint8_t>*>(p); });
+  const auto& n = image.grid.n;
+  return py::array_t<std::uint8_t>({n[2], n[1], n[0]}, {n[1] * n[0], n[0], std::int64_t{1}}, data->data(), owner);
+}
+
+/// A numpy array [z, y, x] (any integer or bool type: non-zero is solid) as an image of voxel dx.
+voxel::Image to_image(const py::array& array, double dx, const std::array<double, 3>& origin) {
+  if (array.ndim() != 3) throw py::value_error("image: a 3-D array [z, y, x] is needed, not " + std::to_string(array.ndim()) + "-D");
+  const auto solid = py::array_t<std::uint8_t, py::array::c_style | py::array::forcecast>::ensure(array.attr("astype")("bool"));
+  if (!solid) throw py::value_error("image: not convertible to a boolean array");
+  if (!(dx > 0)) throw py::value_error("dx must be a positive voxel edge (m)");
+  voxel::Image image;
+  image.grid.n = {solid.shape(2), solid.shape(1), solid.shape(0)};
+  image.grid.dx = dx, image.grid.origin = origin;
+  if (image.grid.size() == 0) throw py::value_error("image: an axis has no voxel");
+  image.data.resize(image.grid.size());
+  const std::uint8_t* p = solid.data();
+  for (std::size_t v = 0; v < image.data.size(); ++v) image.data[v] = p[v] ? voxel::kSolid : voxel::kPore;
+  return image;
+}
+
+/// Runs `f` without the GIL and with `threads` OpenMP threads (0: as set), putting both back after.
+template <class F>
+auto solving(int threads, F&& f) {
+  const int before = omp_get_max_threads();
+  if (threads > 0) omp_set_num_threads(threads);
+  struct Restore {
+    int n;
+    ~Restore() { omp_set_num_threads(n); }
+  } restore{before};
+  py::gil_scoped_release released;
+  return f();
+}
+
+int axis_index(const std::string& axis) {
+  if (axis == "x") return 0;
+  if (axis == "y") return 1;
+  if (axis == "z") return 2;
+  throw py::value_error("axis must be 'x', 'y' or 'z', not '" + axis + "'");
+}
+
+py::tuple read_image(const std::string& path) {
+  voxel::Image image = voxel::read_metaimage(path);
+  const double dx = image.grid.dx;
+  const std::array<double, 3> origin = image.grid.origin;
+  return py::make_tuple(to_array(std::move(image)), dx, origin);
+}
+
+void write_image(const std::string& path, const py::array& array, double dx, const std::array<double, 3>& origin) {
+  voxel::write_metaimage(path, to_image(array, dx, origin));
+}
+
+py::array_t<std::uint8_t> voxelize(const py::array_t<double, py::array::c_style | py::array::forcecast>& centres,
+                                   const py::array_t<double, py::array::c_style | py::array::forcecast>& radii, const std::array<double, 6>& box,
+                                   double dx, const std::string& periodic, const std::optional<std::array<double, 6>>& cell, const std::string& method,
+                                   int threads) {
+  if (centres.ndim() != 2 || centres.shape(1) != 3) throw py::value_error("centres: an (N, 3) array of sphere centres (m) is needed");
+  if (radii.ndim() != 1 || radii.shape(0) != centres.shape(0)) throw py::value_error("radii: one radius (m) per centre is needed");
+  std::vector<voxel::Sphere> spheres(static_cast<std::size_t>(centres.shape(0)));
+  for (py::ssize_t g = 0; g < centres.shape(0); ++g) spheres[static_cast<std::size_t>(g)] = {centres.at(g, 0), centres.at(g, 1), centres.at(g, 2), radii.at(g)};
+  voxel::VoxelizeSpec spec;
+  spec.box.lo = {box[0], box[1], box[2]}, spec.box.hi = {box[3], box[4], box[5]}, spec.dx = dx;
+  for (char a : periodic) {
+    if (a < 'x' || a > 'z') throw py::value_error("periodic: axes among 'x', 'y', 'z', e.g. 'xz', not '" + periodic + "'");
+    spec.periodic[a - 'x'] = true;
+  }
+  if (cell) {
+    voxel::Box c;
+    c.lo = {(*cell)[0], (*cell)[1], (*cell)[2]}, c.hi = {(*cell)[3], (*cell)[4], (*cell)[5]};
+    spec.cell = c;
+  }
+  if (method == "seedfill")
+    spec.method = voxel::VoxelMethod::seedfill;
+  else if (method == "raster")
+    spec.method = voxel::VoxelMethod::raster;
+  else if (method == "openvdb")
+    spec.method = voxel::VoxelMethod::openvdb;
+  else
+    throw py::value_error("method must be 'seedfill', 'raster' or 'openvdb'");
+  voxel::Image image = solving(threads, [&] { return voxel::voxelize(spheres, spec); });
+  return to_array(std::move(image));
+}
+
+py::object morph(const py::array& array, double dx, int threads) {
+  const voxel::Image image = to_image(array, dx, {0, 0, 0});
+  const voxel::PoreMeasures m = solving(threads, [&] { return voxel::measure_pore_space(image); });
+  return to_python(voxel::to_json(m));
+}
+
+py::object perm(const py::array& array, double dx, const std::string& axis, const std::string& collision, double tau, double magic,
+                const std::string& bc, const std::string& precision, bool mirror, double gradient, long max_steps, long check_every,
+                double tolerance, bool extrapolate, const std::optional<std::function<void(long, double)>>& progress, int threads) {
+  voxel::Image image = to_image(array, dx, {0, 0, 0});
+  lbm::PermeabilityRequest r;
+  r.n = image.grid.n, r.solid = std::move(image.data), r.dx = dx, r.axis = axis_index(axis);
+  if (collision != "trt" && collision != "bgk") throw py::value_error("collision must be 'trt' or 'bgk'");
+  if (bc != "pressure" && bc != "periodic") throw py::value_error("bc must be 'pressure' or 'periodic'");
+  if (precision != "double" && precision != "float") throw py::value_error("precision must be 'double' or 'float'");
+  r.collision = collision == "bgk" ? lbm::Collision::bgk : lbm::Collision::trt, r.tau = tau, r.magic = magic;
+  r.boundary = bc == "pressure" ? lbm::Boundary::pressure : lbm::Boundary::periodic;
+  r.precision = precision == "float" ? lbm::Precision::single : lbm::Precision::double_;
+  r.mirror = mirror, r.gradient = gradient, r.max_steps = max_steps, r.check_every = check_every, r.tolerance = tolerance, r.extrapolate = extrapolate;
+  if (progress && *progress)
+    r.on_check = [callback = *progress](long step, double change) {
+      py::gil_scoped_acquire held;  // the solve runs without the GIL
+      callback(step, change);
+    };
+  lbm::PermeabilityResult res;
+  try {
+    res = solving(threads, [&] { return lbm::compute_permeability(r); });
+  } catch (const std::invalid_argument& e) {
+    throw py::value_error(e.what());
+  }
+  nlohmann::json out = lbm::to_json(res);
+  out.update({{"axis", axis}, {"collision", collision}, {"tau", tau}, {"bc", bc}, {"mirror", mirror}, {"precision", precision}});
+  return to_python(out);
+}
+
+py::object fit_kc(const std::vector<double>& porosity, const std::vector<double>& k, const std::string& space) {
+  if (space != "linear" && space != "log") throw py::value_error("space must be 'linear' or 'log'");
+  upscale::KozenyCarmanFit f;
+  try {
+    f = upscale::fit_kozeny_carman(porosity, k, space == "log" ? upscale::FitSpace::log : upscale::FitSpace::linear);
+  } catch (const std::invalid_argument& e) {
+    throw py::value_error(e.what());
+  }
+  return to_python({{"k0", f.k0}, {"k0_darcy", f.k0 / lbm::kDarcy}, {"standard_error", f.standard_error}, {"ci95", {f.ci95_low, f.ci95_high}},
+                    {"ci95_darcy", {f.ci95_low / lbm::kDarcy, f.ci95_high / lbm::kDarcy}},
+                    {"r2", f.r2}, {"r2_uncentred", f.r2_uncentred}, {"d", f.diameter}, {"n", f.n}, {"space", space}});
+}
+
+}  // namespace
+
+PYBIND11_MODULE(shearperm, m) {
+  m.doc() = "shearperm: binary pore images of sphere packings, their pore measures, lattice Boltzmann permeability and the "
+            "Kozeny-Carman fit; the command line's code and numbers (docs/python.md). Images: numpy uint8 [z, y, x], 0 pore.";
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const InputError& e) {
+      PyErr_SetString(PyExc_ValueError, one_line(e.what()).c_str());
+    } catch (const RuntimeError& e) {
+      PyErr_SetString(PyExc_RuntimeError, one_line(e.what()).c_str());
+    }
+  });
+  m.def("read_image", &read_image, py::arg("path"),
+        "read_image(path) -> (image, dx, origin): a MetaImage (.mhd) as a uint8 array [z, y, x] (0 pore, 255 solid), its voxel edge (m) "
+        "and the corner of its first voxel (m). ValueError for a missing or malformed file.");
+  m.def("write_image", &write_image, py::arg("path"), py::arg("image"), py::arg("dx"), py::arg("origin") = std::array<double, 3>{0, 0, 0},
+        "write_image(path, image, dx, origin=(0, 0, 0)): `image` [z, y, x] (non-zero solid) as MetaImage path (.mhd + .raw), written "
+        "atomically.");
+  m.def("voxelize", &voxelize, py::arg("centres"), py::arg("radii"), py::arg("box"), py::arg("dx"), py::arg("periodic") = "",
+        py::arg("cell") = py::none(), py::arg("method") = "seedfill", py::arg("threads") = 0,
+        "voxelize(centres, radii, box, dx, periodic='', cell=None, method='seedfill', threads=0) -> image [z, y, x]: the spheres "
+        "(centres (N, 3) and radii (N,), m) inside box (x0, y0, z0, x1, y1, z1, m, whole voxels of dx) as `shearperm voxelize` makes "
+        "it; `periodic` the axes that wrap over `cell` (x0, y0, z0, x1, y1, z1) of a periodic assembly.");
+  m.def("morph", &morph, py::arg("image"), py::arg("dx"), py::arg("threads") = 0,
+        "morph(image, dx, threads=0) -> dict: `shearperm morph`'s measures: porosity, percolating porosity, Euler numbers (6- and "
+        "26-connected pores), Crofton surface area (m²), surface over pore volume (1/m) and the pore clusters.");
+  const lbm::PermeabilityRequest d;  // the command line's defaults are the request's
+  m.def("perm", &perm, py::arg("image"), py::arg("dx"), py::arg("axis") = "x", py::arg("collision") = "trt", py::arg("tau") = d.tau,
+        py::arg("magic") = d.magic, py::arg("bc") = "pressure", py::arg("precision") = "double", py::arg("mirror") = d.mirror,
+        py::arg("gradient") = d.gradient, py::arg("max_steps") = d.max_steps, py::arg("check_every") = d.check_every,
+        py::arg("tolerance") = d.tolerance, py::arg("extrapolate") = d.extrapolate, py::arg("progress") = py::none(), py::arg("threads") = 0,
+        "perm(image, dx, axis='x', collision='trt', tau=1.0, ..., progress=None, threads=0) -> dict: `shearperm perm`'s D3Q19 "
+        "permeability of `image` along `axis` (k in m², k_darcy, converged, steps, porosity, ...; the validity fields of docs/cli.md). "
+        "`progress(step, relative_change)` is called at each convergence check. The GIL is released while it solves.");
+  m.def("fit_kc", &fit_kc, py::arg("porosity"), py::arg("k"), py::arg("space") = "linear",
+        "fit_kc(porosity, k, space='linear') -> dict: `shearperm fit-kc`'s Kozeny-Carman k = k0 φ³/(1-φ)², k0 (m²) with its 95% "
+        "bounds, R² and d = √(180 k0).");
+}
