@@ -60,7 +60,7 @@ void solve_together(const Context& c, const std::vector<std::size_t>& todo, cons
 }  // namespace
 
 std::vector<long> lead_jobs(Context& c, const std::string& stage_name, const std::vector<std::size_t>& todo, Spread spread,
-               const std::function<nlohmann::json(std::size_t)>& job, const std::function<void(std::size_t, const nlohmann::json&)>& store) {
+                            const std::function<nlohmann::json(std::size_t)>& job, const std::function<void(std::size_t, const nlohmann::json&)>& store) {
   lbm::Communicator& ranks = *c.request.ranks;
   const nlohmann::json order{{"stage", stage_name}, {"todo", todo}};
   for (int r = 1; r < ranks.size(); ++r) ranks.send_text(r, order.dump());

@@ -144,7 +144,7 @@ bool wants(const CampaignSettings& s, const std::string& code);
 /// solved by every rank together one after another; store(i, result) for each (common.cpp).
 /// Returns the jobs each rank ran when farmed (empty when solved together).
 std::vector<long> lead_jobs(Context& c, const std::string& stage_name, const std::vector<std::size_t>& todo, Spread spread,
-               const std::function<nlohmann::json(std::size_t)>& job, const std::function<void(std::size_t, const nlohmann::json&)>& store);
+                            const std::function<nlohmann::json(std::size_t)>& job, const std::function<void(std::size_t, const nlohmann::json&)>& store);
 /// A follower's share of the running stage's jobs (the leader's c.order); throws FollowerShareDone.
 [[noreturn]] void serve_jobs(Context& c, Spread spread, const std::function<nlohmann::json(std::size_t)>& job);
 
