@@ -60,12 +60,9 @@ void write_mid_plane(const Context& c, const lbm::PermeabilityResult& p, const v
 /// The pore fraction of each voxel layer along y.
 std::vector<double> layer_porosity(const voxel::Image& image) {
   const std::array<std::int64_t, 3>& n = image.grid.n;
-  std::vector<double> pores(static_cast<std::size_t>(n[1]), 0.0);
-  for (std::int64_t k = 0; k < n[2]; ++k)
-    for (std::int64_t j = 0; j < n[1]; ++j)
-      for (std::int64_t i = 0; i < n[0]; ++i) pores[static_cast<std::size_t>(j)] += image.data[static_cast<std::size_t>(i + n[0] * (j + n[1] * k))] == voxel::kPore;
-  for (double& f : pores) f /= static_cast<double>(n[0] * n[2]);
-  return pores;
+  std::vector<double> fraction;
+  for (std::int64_t pores : lbm::pores_per_layer(n, image.data, 1)) fraction.push_back(static_cast<double>(pores) / static_cast<double>(n[0] * n[2]));
+  return fraction;
 }
 
 nlohmann::json direct_solve(const Context& c, const SpecimenGrid& g, const Snapshot& snap, int axis) {
