@@ -99,6 +99,12 @@ PermeabilityResult compute_permeability(const PermeabilityRequest& request, cons
 /// above, and std::invalid_argument when there are fewer layers than ranks or a slab has no pore.
 PermeabilityResult compute_permeability_over_ranks(const PermeabilityRequest& whole, Communicator& comm);
 
+/// The checkpoint file of this rank: `path` itself on one rank, `path.rankIofR` over several (each
+/// rank saves its own slab's state).
+inline std::string checkpoint_of_rank(const std::string& path, const Communicator& comm) {
+  return comm.distributed() ? path + ".rank" + std::to_string(comm.rank()) + "of" + std::to_string(comm.size()) : path;
+}
+
 /// The result's numbers as `shearperm perm` prints them (k, k_darcy, k_dissipation, percolating,
 /// converged, steps, resumed_from, extrapolations, relative_change, porosity, percolating_porosity,
 /// max_mach, reynolds, flux_mismatch, length, area, fluid_nodes, halo_bytes_per_step, mflups,

@@ -103,14 +103,7 @@ py::array_t<std::uint8_t> voxelize(const py::array_t<double, py::array::c_style 
     c.lo = {(*cell)[0], (*cell)[1], (*cell)[2]}, c.hi = {(*cell)[3], (*cell)[4], (*cell)[5]};
     spec.cell = c;
   }
-  if (method == "seedfill")
-    spec.method = voxel::VoxelMethod::seedfill;
-  else if (method == "raster")
-    spec.method = voxel::VoxelMethod::raster;
-  else if (method == "openvdb")
-    spec.method = voxel::VoxelMethod::openvdb;
-  else
-    throw py::value_error("method must be 'seedfill', 'raster' or 'openvdb'");
+  spec.method = voxel::parse_voxel_method(method);  // the CLI's parser: InputError (ValueError here) for another name
   voxel::Image image = solving(threads, [&] { return voxel::voxelize(spheres, spec); });
   return to_array(std::move(image));
 }

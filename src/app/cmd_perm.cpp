@@ -137,8 +137,7 @@ Subcommand add_perm(CLI::App& root, const GlobalOptions& global) {
     r.n = part.image.grid.n;
     r.solid = part.image.data;
     r.dx = part.image.grid.dx;
-    if (world.distributed() && !r.checkpoint.empty())
-      r.checkpoint += ".rank" + std::to_string(world.rank()) + "of" + std::to_string(world.size());
+    if (!r.checkpoint.empty()) r.checkpoint = lbm::checkpoint_of_rank(r.checkpoint, world);
     // before anything large is allocated: refuse an image the machine cannot hold (the ranks
     // started on this machine share its memory)
     double estimate = static_cast<double>(lbm::permeability_memory_bytes(r));

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <stdexcept>
+#include <thread>
 
 #include "core/atomic_file.hpp"
 #include "core/code_version.hpp"
@@ -184,6 +185,8 @@ nlohmann::json run_campaign(const CampaignRequest& request) {
   out["out"] = request.out.string();
   return out;
 }
+
+int CampaignRequest::usable_cores() const { return cores > 0 ? cores : static_cast<int>(std::max(1u, std::thread::hardware_concurrency())); }
 
 std::string stage_list() {
   std::string list;

@@ -55,6 +55,8 @@ struct CampaignRequest {
   /// ranks run nothing else and return an empty object. OUT/ must be on a file system every rank sees.
   lbm::Communicator* ranks = nullptr;
   int cores = 0;  // the cores this rank may use (0: the machine's)
+  /// `cores`, or the machine's when 0.
+  int usable_cores() const;
 };
 
 /// Each stage's basis (its inputs' fingerprints, parameter values and code hashes) for `request`.

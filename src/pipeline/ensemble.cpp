@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <fstream>
 #include <map>
-#include <thread>
 
 #include <fmt/format.h>
 
@@ -93,7 +92,7 @@ nlohmann::json run_ensemble(const CampaignRequest& request, const std::vector<st
   if (over_ranks) {  // the seeds farmed over the ranks, one at a time per rank with all its cores
     std::vector<std::size_t> todo(request.ranks->rank() == 0 ? seeds.size() : 0);
     for (std::size_t i = 0; i < todo.size(); ++i) todo[i] = i;
-    farm_jobs(*request.ranks, todo, {1, request.cores > 0 ? request.cores : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()))},
+    farm_jobs(*request.ranks, todo, {1, request.usable_cores()},
               [&](std::size_t i) { return nlohmann::json(run_seed(request, seeds[i], i, seeds.size())); },
               [&](std::size_t i, const nlohmann::json& error) { outcome[i] = error.get<std::string>(); });
     if (request.ranks->rank() != 0) return nlohmann::json::object();

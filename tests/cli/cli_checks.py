@@ -3,6 +3,11 @@ contract's one code for it, argument errors included) and prints exactly one lin
 names what it must."""
 
 
+def our_lines(res):
+    """The lines of stderr that are shearperm's own (under mpirun, the launcher adds its notices)."""
+    return [l for l in res.stderr.splitlines() if l.startswith("shearperm:")]
+
+
 def one_line_failure(label, res, must_mention, code=2):
     """The problems with `res` (a subprocess.CompletedProcess) as a list of strings; `code` is the
     exit code it must have (2 for bad input, 1 for a failure of the environment)."""

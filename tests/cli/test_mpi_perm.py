@@ -14,6 +14,9 @@ import time
 
 import numpy as np
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from cli_checks import our_lines  # noqa: E402
+
 binary = sys.argv[1]
 mpirun = shutil.which("mpirun")
 if mpirun is None:
@@ -104,23 +107,19 @@ else:
                             f"steps {b['steps']} ({a['steps']})")
 
 
-def ours(res):
-    return [l for l in res.stderr.splitlines() if l.startswith("shearperm:")]
-
-
 # bad input over ranks: one line of ours naming the rank, exit code 2
 thin = os.path.join(work, "thin.mhd")
 write_image(thin, np.zeros((2, 8, 8), bool))
 res = perm(thin, "--axis", "z", ranks=3)
-if res.returncode != 2 or len(ours(res)) != 1 or "3 ranks for 2 layers" not in ours(res)[0]:
-    failures.append(f"3 ranks on 2 layers: rc {res.returncode}, {ours(res)}")
+if res.returncode != 2 or len(our_lines(res)) != 1 or "3 ranks for 2 layers" not in our_lines(res)[0]:
+    failures.append(f"3 ranks on 2 layers: rc {res.returncode}, {our_lines(res)}")
 dry = np.ones((8, 8, 8), bool)
 dry[0, :, :] = False  # pores in the first layer only: the second rank would hold no fluid
 left = os.path.join(work, "left.mhd")
 write_image(left, dry)
 res = perm(left, "--axis", "z", ranks=2)
-if res.returncode != 2 or len(ours(res)) != 1 or "rank 0 of 2" not in ours(res)[0] or "no fluid" not in ours(res)[0]:
-    failures.append(f"a rank without fluid: rc {res.returncode}, {ours(res)}")
+if res.returncode != 2 or len(our_lines(res)) != 1 or "rank 0 of 2" not in our_lines(res)[0] or "no fluid" not in our_lines(res)[0]:
+    failures.append(f"a rank without fluid: rc {res.returncode}, {our_lines(res)}")
 
 shutil.rmtree(work, ignore_errors=True)
 if failures:

@@ -22,6 +22,9 @@ import sys
 import tempfile
 import time
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "cli"))
+from cli_checks import our_lines  # noqa: E402
+
 binary = sys.argv[1]
 mpirun = shutil.which("mpirun")
 if mpirun is None:
@@ -162,22 +165,18 @@ else:
         failures.append(f"ensemble: shear equal {same_shear}, differing jobs {diff[:8]}, seeds {seeds}")
 
 
-def ours(res):
-    return [l for l in res.stderr.splitlines() if l.startswith("shearperm:")]
-
-
 res = run(os.path.join(work, "bad"), "--only", "nosuchstage", ranks=2)
-if res.returncode != 2 or len(ours(res)) != 1 or "nosuchstage" not in ours(res)[0]:
-    failures.append(f"an unknown stage over two ranks: rc {res.returncode}, {ours(res)}")
+if res.returncode != 2 or len(our_lines(res)) != 1 or "nosuchstage" not in our_lines(res)[0]:
+    failures.append(f"an unknown stage over two ranks: rc {res.returncode}, {our_lines(res)}")
 
 res = subprocess.run([mpirun, "-n", "2", binary, "reproduce", os.path.join(work, "missing.toml"), "-o", os.path.join(work, "bad")],
                      capture_output=True, text=True, timeout=120, env=env)
-if res.returncode != 2 or len(ours(res)) != 1 or "missing.toml" not in ours(res)[0]:
-    failures.append(f"a missing scene over two ranks: rc {res.returncode}, {ours(res)}")
+if res.returncode != 2 or len(our_lines(res)) != 1 or "missing.toml" not in our_lines(res)[0]:
+    failures.append(f"a missing scene over two ranks: rc {res.returncode}, {our_lines(res)}")
 
 res = subprocess.run([mpirun, "-n", "2", binary, "shear", scene, "-o", os.path.join(work, "bad_shear")], capture_output=True, text=True, timeout=120, env=env)
-if res.returncode != 2 or len(ours(res)) != 1 or "one rank only" not in ours(res)[0] or os.path.exists(os.path.join(work, "bad_shear")):
-    failures.append(f"`shear` under mpirun: rc {res.returncode}, {ours(res)}")
+if res.returncode != 2 or len(our_lines(res)) != 1 or "one rank only" not in our_lines(res)[0] or os.path.exists(os.path.join(work, "bad_shear")):
+    failures.append(f"`shear` under mpirun: rc {res.returncode}, {our_lines(res)}")
 
 shutil.rmtree(work, ignore_errors=True)
 if failures:

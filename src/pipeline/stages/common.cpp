@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <fstream>
-#include <thread>
 
 #include <fmt/format.h>
 #include <omp.h>
@@ -36,7 +35,7 @@ nlohmann::json job_result(const Context& c, const std::string& stage_name, const
   return *r;
 }
 
-int Context::cores() const { return request.cores > 0 ? request.cores : static_cast<int>(std::max(1u, std::thread::hardware_concurrency())); }
+int Context::cores() const { return request.usable_cores(); }
 
 namespace {
 
@@ -142,12 +141,17 @@ std::vector<Cell> rev_cells(const std::vector<Cell>& cells) {
   return out;
 }
 
-lbm::PermeabilityResult solve_permeability(const voxel::Image& image, int axis, const CampaignSettings& s, lbm::Communicator* ranks) {
+lbm::PermeabilityRequest permeability_request(const voxel::Image& image, int axis, const CampaignSettings& s) {
   lbm::PermeabilityRequest r;
   r.n = image.grid.n, r.solid = image.data, r.dx = image.grid.dx, r.axis = axis;
   r.collision = s.collision == "bgk" ? lbm::Collision::bgk : lbm::Collision::trt, r.tau = s.tau;
   r.boundary = s.boundary == "periodic" ? lbm::Boundary::periodic : lbm::Boundary::pressure;
   r.tolerance = s.tolerance, r.max_steps = s.max_steps;
+  return r;
+}
+
+lbm::PermeabilityResult solve_permeability(const voxel::Image& image, int axis, const CampaignSettings& s, lbm::Communicator* ranks) {
+  const lbm::PermeabilityRequest r = permeability_request(image, axis, s);
   return ranks ? lbm::compute_permeability_over_ranks(r, *ranks) : lbm::compute_permeability(r);
 }
 

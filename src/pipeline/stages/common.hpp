@@ -126,6 +126,9 @@ voxel::VoxelizeSpec snapshot_spec(const voxel::Box& box, const Snapshot& snap, d
 std::vector<Cell> rev_cells(const std::vector<Cell>& cells);
 
 // ---- solves ----
+/// The LBM request for `image` along `axis` with the campaign's settings (collision, τ, boundary,
+/// tolerance, step limit).
+lbm::PermeabilityRequest permeability_request(const voxel::Image& image, int axis, const CampaignSettings& s);
 /// The LBM solve of `image` along `axis` with the campaign's settings; over every rank of `ranks`
 /// (collective, each holding the whole image) when given.
 lbm::PermeabilityResult solve_permeability(const voxel::Image& image, int axis, const CampaignSettings& s, lbm::Communicator* ranks = nullptr);

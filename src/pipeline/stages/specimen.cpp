@@ -27,16 +27,15 @@ const char* const kDirectKeys[2] = {"y", "x"};  // the direct solves: across the
 /// body force, z wraps, the platens walls), over every rank when there are several.
 lbm::PermeabilityResult solve_specimen(const Context& c, const voxel::Image& image, int axis) {
   const CampaignSettings& s = c.settings;
-  lbm::PermeabilityRequest r;
-  r.n = image.grid.n, r.solid = image.data, r.dx = image.grid.dx, r.axis = axis;
-  r.collision = s.collision == "bgk" ? lbm::Collision::bgk : lbm::Collision::trt, r.tau = s.specimen_tau;
+  lbm::PermeabilityRequest r = permeability_request(image, axis, at_specimen_tau(s));
   r.boundary = axis == 1 ? lbm::Boundary::pressure : lbm::Boundary::periodic;
   r.lateral_periodic = axis == 1 ? std::array<bool, 2>{true, true} : std::array<bool, 2>{false, true};  // lateral axes (axis + 1, axis + 2)
-  r.tolerance = s.tolerance, r.max_steps = s.specimen_max_steps;
-  r.checkpoint = (c.request.out / "jobs" / "specimen" / (std::string("direct_") + kAxisName[axis] + ".ck")).string();
-  if (c.over_ranks()) r.checkpoint += fmt::format(".rank{}of{}", c.request.ranks->rank(), c.request.ranks->size());  // one per rank, as `perm` over ranks
-  r.resume = true;  // a killed campaign continues the solve it stopped in
-  lbm::PermeabilityResult p = c.over_ranks() ? lbm::compute_permeability_over_ranks(r, *c.request.ranks) : lbm::compute_permeability(r);
+  r.max_steps = s.specimen_max_steps;
+  lbm::SerialCommunicator one;
+  lbm::Communicator& ranks = c.over_ranks() ? *c.request.ranks : one;
+  const auto base = c.request.out / "jobs" / "specimen" / (std::string("direct_") + kAxisName[axis] + ".ck");
+  r.checkpoint = lbm::checkpoint_of_rank(base.string(), ranks), r.resume = true;  // a killed campaign continues the solve it stopped in
+  lbm::PermeabilityResult p = lbm::compute_permeability_over_ranks(r, ranks);  // one rank: the plain solve
   // solved: the checkpoints (this rank's, both generations) are no longer needed
   std::error_code ec;
   for (const std::string& f : {r.checkpoint, r.checkpoint + ".prev"}) std::filesystem::remove(f, ec);
@@ -99,7 +98,7 @@ nlohmann::json specimen_table(const Context& c, const SpecimenGrid& g, const Sna
       const nlohmann::json r = job_result(c, "specimen_cells", grid_key(g, i, a));
       k[a].push_back(r.at("k").get<double>());
       field.k[field.index(p[0], p[1], p[2])](a, a) = k[a].back();
-      porosity[i] = r.at("porosity").get<double>();
+      if (a == 0) porosity[i] = r.at("porosity").get<double>();  // the cell's image, the same along every axis
     }
   }
   upscale::validate(field, (c.request.out / "jobs" / "specimen_cells").string());
